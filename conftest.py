@@ -1,0 +1,15 @@
+"""Settings for every test run, the notebooks' kernels included (they inherit this environment).
+
+Notebooks executed by the test command render pyvista views as static PNGs off screen, through
+EGL so that VTK prints no X-server warning into the outputs, and matplotlib draws with Agg.
+"""
+
+import os
+
+for key, value in {
+    "PYVISTA_OFF_SCREEN": "true",
+    "PYVISTA_JUPYTER_BACKEND": "static",
+    "VTK_DEFAULT_OPENGL_WINDOW": "vtkEGLRenderWindow",
+    "MPLBACKEND": "Agg",
+}.items():
+    os.environ.setdefault(key, value)

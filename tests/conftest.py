@@ -1,0 +1,39 @@
+"""Shared fixtures: the real meshes of ``../shared/meshes`` (skipped where absent) and their manifest."""
+
+from __future__ import annotations
+
+import csv
+import os
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+SHARED_MESHES = Path(os.environ.get("DDG_SHARED_MESHES", ROOT.parent / "shared" / "meshes"))
+
+# The clean manifold meshes curvature and operator invariants are checked on.
+MANIFOLD_MESHES = ["spot.obj", "kitten.obj", "double-torus.obj", "camelhead.off", "beetle.off", "stanford-bunny.obj"]
+
+
+def shared_mesh_path(name: str) -> Path:
+    """Path of a mesh in ``../shared/meshes``; skip the test with a message where it is absent."""
+    path = SHARED_MESHES / name
+    if not path.exists():
+        pytest.skip(f"real mesh {name} not found: {SHARED_MESHES} is absent (it ships beside the kit, not in it)")
+    return path
+
+
+def manifest() -> dict[str, dict[str, str]]:
+    """Rows of ``MANIFEST.tsv`` keyed by file name; skip where the folder is absent."""
+    path = shared_mesh_path("MANIFEST.tsv")
+    with path.open(newline="") as fh:
+        return {row["filename"]: row for row in csv.DictReader(fh, delimiter="\t")}
+
+
+@pytest.fixture(params=MANIFOLD_MESHES)
+def real_mesh(request):
+    """``(name, V, F)`` for each clean manifold mesh of ``../shared/meshes``."""
+    from ddglib import load_mesh
+
+    V, F = load_mesh(shared_mesh_path(request.param))
+    return request.param, V, F
