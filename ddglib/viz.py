@@ -23,7 +23,15 @@ import os
 
 import numpy as np
 
-from .validation import DDGInputError, as_faces, as_mesh, as_points, as_vertices, check_choice
+from .validation import (
+    DDGInputError,
+    as_faces,
+    as_mesh,
+    as_points,
+    as_positive_int,
+    as_vertices,
+    check_choice,
+)
 
 __all__ = [
     "setup_notebook",
@@ -42,6 +50,7 @@ __all__ = [
 _WINDOW_SIZE = (700, 500)
 _DIVERGING = "RdBu_r"
 _SEQUENTIAL = "viridis"
+_TITLE_SIZE = 9
 
 
 # --------------------------------------------------------------------------------------------
@@ -49,6 +58,18 @@ _SEQUENTIAL = "viridis"
 # --------------------------------------------------------------------------------------------
 def _trame_available() -> bool:
     return all(importlib.util.find_spec(m) is not None for m in ("trame_pyvista", "trame_vtk"))
+
+
+def _use_inline_backend() -> None:
+    """Inside a Jupyter kernel, draw matplotlib figures inline (even where MPLBACKEND=Agg)."""
+    try:
+        from IPython import get_ipython
+    except ImportError:
+        return
+    shell = get_ipython()
+    if shell is None or not hasattr(shell, "kernel"):
+        return
+    shell.run_line_magic("matplotlib", "inline")
 
 
 def setup_notebook(backend: str | None = None) -> str:
@@ -72,6 +93,8 @@ def setup_notebook(backend: str | None = None) -> str:
     - Sets ``VTK_DEFAULT_OPENGL_WINDOW=vtkEGLRenderWindow`` when it is not set, before any render
       window exists, so VTK renders headless through EGL without first trying X (which prints
       "bad X server connection" into the notebook).
+    - Inside a Jupyter kernel, selects matplotlib's inline backend (``%matplotlib inline``), so
+      figures are shown and saved in the notebook even when ``MPLBACKEND=Agg`` is set for CI.
     - Uses pyvista's ``document`` theme (white background, dark text) with a window of
       700 x 500 pixels, and sets matplotlib's figure size, resolution and font size for inline
       figures.
@@ -111,6 +134,7 @@ def setup_notebook(backend: str | None = None) -> str:
 
     import matplotlib as mpl
 
+    _use_inline_backend()
     mpl.rcParams.update(
         {
             "figure.figsize": (6.4, 4.4),
@@ -383,7 +407,7 @@ def show_mesh(
     if vectors is not None:
         _add_vectors(pl, V, vectors, "vectors", vector_scale, vector_color, _bbox_diagonal(V))
     if title:
-        pl.add_text(title, position="upper_edge", font_size=12)
+        pl.add_text(title, position="upper_edge", font_size=_TITLE_SIZE)
     if camera_position is not None:
         pl.camera_position = camera_position
     if show:
@@ -502,11 +526,13 @@ def show_curve_3d(
     line_width: float = 4.0,
     vectors=None,
     vector_scale: float | None = None,
+    every: int = 1,
     title: str | None = None,
     scalar_bar_title: str | None = None,
     plotter=None,
     show: bool = True,
     off_screen: bool | None = None,
+    camera_position=None,
 ):
     """Draw a space curve (a polyline) with pyvista, optionally coloured and with frame arrows.
 
@@ -526,7 +552,9 @@ def show_curve_3d(
     vector_scale : float, optional
         Arrow length per unit of the vectors; default a twentieth of the bounding-box diagonal for
         unit vectors.
-    plotter, show, off_screen, title, cmap, clim, symmetric, scalar_bar_title
+    every : int
+        Draw the arrows at every ``every``-th point only (a frame along a finely sampled curve).
+    plotter, show, off_screen, title, cmap, clim, symmetric, scalar_bar_title, camera_position
         As in :func:`show_mesh`.
 
     Returns
@@ -563,6 +591,7 @@ def show_curve_3d(
         pl.add_mesh(
             geom, color=color, line_width=line_width, render_lines_as_tubes=tube_radius is None
         )
+    every = as_positive_int(every, "every")
     if vectors is not None:
         diag = _bbox_diagonal(P)
         palette = ["tab:red", "tab:green", "tab:blue", "tab:orange", "tab:purple"]
@@ -577,10 +606,16 @@ def show_curve_3d(
                     f"vectors should have one row per point, shape ({n}, 3); got {vec.shape}"
                 )
             pl.add_arrows(
-                P, vec, mag=float(scale), color=palette[j % len(palette)], label=str(label)
+                P[::every],
+                vec[::every],
+                mag=float(scale),
+                color=palette[j % len(palette)],
+                label=str(label),
             )
     if title:
-        pl.add_text(title, position="upper_edge", font_size=12)
+        pl.add_text(title, position="upper_edge", font_size=_TITLE_SIZE)
+    if camera_position is not None:
+        pl.camera_position = camera_position
     if show:
         pl.show()
     return pl
@@ -1024,8 +1059,6 @@ def checkerboard_texture_plot(
         raise DDGInputError(
             f"UV should have one row per vertex, shape ({V.shape[0]}, 2); got shape {UV.shape}"
         )
-    from .validation import as_positive_int
-
     n_checks = as_positive_int(n_checks, "n_checks")
     import pyvista as pv
 
@@ -1042,7 +1075,7 @@ def checkerboard_texture_plot(
     pl = _new_plotter(plotter, off_screen, window_size=window_size)
     pl.add_mesh(mesh, texture=tex, show_edges=edges)
     if title:
-        pl.add_text(title, position="upper_edge", font_size=12)
+        pl.add_text(title, position="upper_edge", font_size=_TITLE_SIZE)
     if camera_position is not None:
         pl.camera_position = camera_position
     if show:
