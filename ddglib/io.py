@@ -10,8 +10,8 @@ beyond numpy.
 pyvista's wheel ships; :func:`download_example` fetches well-known public meshes once, checks
 their SHA-256 and keeps them in a cache folder.
 
->>> sorted(list_examples())[:3]
-['catenoid', 'cylinder', 'disk']
+>>> list_examples()[:3]
+['icosphere', 'uv_sphere', 'torus']
 """
 
 from __future__ import annotations
