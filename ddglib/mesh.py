@@ -53,15 +53,13 @@ def _as_faces_only(F, name: str = "F") -> np.ndarray:
 
     Only for functions that are purely combinatorial (edges, boundary, components).
     """
-    a = np.asarray(F) if not isinstance(F, np.ndarray) else F
     n = 1
     try:
-        if a.dtype.kind in "iu" and a.size:
+        a = np.asarray(F)
+        if a.size and (a.dtype.kind in "iu" or (a.dtype.kind == "f" and np.isfinite(a).all())):
             n = int(a.max()) + 1
-        elif a.dtype.kind == "f" and a.size and np.isfinite(a).all():
-            n = int(a.max()) + 1
-    except (TypeError, ValueError, AttributeError):
-        n = 1
+    except (TypeError, ValueError, OverflowError):
+        pass  # as_faces below names the problem
     return as_faces(F, max(n, 1), name)
 
 
@@ -560,6 +558,11 @@ def genus(V, F) -> int:
     t = _topology(F)
     _check_edge_manifold(t)
     _check_vertex_manifold(t, V.shape[0])
+    return _genus(t)
+
+
+def _genus(t: _Topology) -> int:
+    """Genus of an edge- and vertex-manifold mesh (raises: several components, non-orientable)."""
     labels = _component_labels(t)
     n_comp = int(labels.max()) + 1
     if n_comp > 1:
@@ -687,8 +690,11 @@ def require_disk(V, F) -> tuple[np.ndarray, np.ndarray]:
     ddglib.validation.DDGInputError: the mesh is not a disk: it has no boundary (a closed
     surface of genus 0); cut it open first
     """
-    V, F = validate_mesh(V, F, manifold=True)
+    V, F = as_mesh(V, F)
     t = _topology(F)
+    _check_edge_manifold(t)
+    _check_vertex_manifold(t, V.shape[0])
+    _check_orientation(t)
     labels = _component_labels(t)
     n_comp = int(labels.max()) + 1
     if n_comp > 1:
@@ -697,7 +703,7 @@ def require_disk(V, F) -> tuple[np.ndarray, np.ndarray]:
             "(see connected_components(F)); keep one of them"
         )
     loops = _boundary_loops(t)
-    g = genus(V, F)
+    g = _genus(t)
     if not loops:
         raise DDGInputError(
             f"the mesh is not a disk: it has no boundary (a closed surface of genus {g}); "

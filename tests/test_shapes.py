@@ -112,7 +112,7 @@ def test_icosphere_converges_to_sphere_area_and_volume():
 def test_icosphere_matches_igl_manifold_checks():
     igl = pytest.importorskip("igl")
     V, F = icosphere(2)
-    assert igl.is_edge_manifold(F)
+    assert igl.is_edge_manifold(F)[0]
     assert igl.euler_characteristic(F) == 2
 
 
@@ -325,7 +325,7 @@ def test_genus_surface_topology(g):
 def test_genus_surface_one_component_vertex_manifold_and_outward(g):
     igl = pytest.importorskip("igl")
     V, F = genus_surface(g, resolution=10)
-    assert igl.is_edge_manifold(F)
+    assert igl.is_edge_manifold(F)[0]
     assert np.all(igl.is_vertex_manifold(F))
     _, C, _ = igl.connected_components(_adjacency(F, V.shape[0]))
     assert np.unique(C).size == 1
