@@ -1,3 +1,382 @@
-"""(being written)"""
+r"""Cubic triangular Bézier patches and the Hausdorff bound given by their control points.
 
-__all__: list[str] = []
+A cubic Bézier triangle replaces a flat mesh triangle by a curved piece of surface. On the
+reference triangle :math:`\hat T = \{(u, v) : u \ge 0, v \ge 0, w = 1 - u - v \ge 0\}`
+
+.. math::
+
+    \sigma(u, v) = \sum_{i + j + k = 3} \frac{3!}{i!\,j!\,k!}\, w^i u^j v^k\, b_{ijk},
+
+with ten control points :math:`b_{ijk} \in \mathbb R^3`. The exponent ``i`` belongs to ``w``,
+``j`` to ``u`` and ``k`` to ``v``, so the patch passes through its corner control points
+:math:`\sigma(0, 0) = b_{300}`, :math:`\sigma(1, 0) = b_{030}`, :math:`\sigma(0, 1) = b_{003}`.
+
+Control points are stored as a (10, 3) array in the order of :func:`bezier_control_index`:
+``i`` from 3 down to 0, then ``j`` from ``3 - i`` down to 0::
+
+    row:      0    1    2    3    4    5    6    7    8    9
+    (i,j,k): 300  210  201  120  111  102  030  021  012  003
+"""
+
+from __future__ import annotations
+
+from math import factorial
+
+import numpy as np
+
+from .validation import DDGInputError, as_vertices, check_choice
+
+__all__ = [
+    "bezier_control_index",
+    "bezier_bernstein",
+    "bezier_triangle",
+    "bezier_triangle_derivatives",
+    "bezier_triangle_normal",
+    "bezier_flat_control_points",
+    "bezier_hausdorff_bound",
+]
+
+_DEGREE = 3
+
+
+def _index(degree: int) -> np.ndarray:
+    rows = [
+        (i, j, degree - i - j) for i in range(degree, -1, -1) for j in range(degree - i, -1, -1)
+    ]
+    return np.array(rows, dtype=np.int64)
+
+
+_INDEX3 = _index(3)
+_INDEX2 = _index(2)
+
+
+def bezier_control_index() -> np.ndarray:
+    r"""The multi-indices ``(i, j, k)``, ``i + j + k = 3``, of the ten control points, in order.
+
+    Returns
+    -------
+    (10, 3) int64
+        Row ``r`` is the index of control point ``r``; ``i`` is the power of ``w = 1 - u - v``,
+        ``j`` of ``u``, ``k`` of ``v``.
+
+    Examples
+    --------
+    >>> bezier_control_index()[[0, 4, 6, 9]]
+    array([[3, 0, 0],
+           [1, 1, 1],
+           [0, 3, 0],
+           [0, 0, 3]])
+    """
+    return _INDEX3.copy()
+
+
+def _as_uv(u, v):
+    try:
+        u = np.asarray(u, dtype=np.float64)
+        v = np.asarray(v, dtype=np.float64)
+    except (TypeError, ValueError) as err:
+        raise DDGInputError(f"u and v should be real numbers or arrays of them: {err}") from None
+    try:
+        u, v = np.broadcast_arrays(u, v)
+    except ValueError:
+        raise DDGInputError(
+            f"u and v should have the same (or broadcastable) shapes, got {u.shape} and {v.shape}"
+        ) from None
+    if not (np.isfinite(u).all() and np.isfinite(v).all()):
+        raise DDGInputError("u and v have NaN or inf entries")
+    tol = 1e-12
+    outside = (u < -tol) | (v < -tol) | (u + v > 1 + tol)
+    if outside.any():
+        first = np.flatnonzero(outside.ravel())[0]
+        raise DDGInputError(
+            f"(u, v) must lie in the reference triangle u >= 0, v >= 0, u + v <= 1; "
+            f"{int(outside.sum())} point(s) do not, "
+            f"first is ({u.ravel()[first]}, {v.ravel()[first]})"
+        )
+    return u, v
+
+
+def _as_control_points(control_points, name="control_points"):
+    B = as_vertices(control_points, name, dim=(2, 3))
+    if B.shape[0] != 10:
+        raise DDGInputError(
+            f"{name} should hold the 10 control points of a cubic Bézier triangle "
+            f"(shape (10, 3), order of bezier_control_index()), got shape {B.shape}"
+        )
+    return B
+
+
+def _bernstein(index, w, u, v):
+    """Bernstein polynomials (..., len(index)) of the degree of ``index`` at (w, u, v)."""
+    n = int(index[0].sum())
+    coef = np.array(
+        [factorial(n) / (factorial(i) * factorial(j) * factorial(k)) for i, j, k in index]
+    )
+    W, U, Vv = (x[..., None] for x in (w, u, v))
+    return coef * W ** index[:, 0] * U ** index[:, 1] * Vv ** index[:, 2]
+
+
+def bezier_bernstein(u, v):
+    r"""The ten cubic Bernstein polynomials at parameters ``(u, v)``.
+
+    Parameters
+    ----------
+    u, v : float or array_like
+        Parameters in the reference triangle (``u, v >= 0``, ``u + v <= 1``), broadcast together.
+
+    Returns
+    -------
+    (..., 10) float64
+        :math:`B_{ijk}(u, v) = \frac{3!}{i!j!k!} w^i u^j v^k`, in the order of
+        :func:`bezier_control_index`. They are non-negative and sum to 1 (a partition of unity),
+        which is why the patch lies in the convex hull of its control points.
+
+    Examples
+    --------
+    >>> np.round(bezier_bernstein(1 / 3, 1 / 3), 6)
+    array([0.037037, 0.111111, 0.111111, 0.111111, 0.222222, 0.111111,
+           0.037037, 0.111111, 0.111111, 0.037037])
+    """
+    u, v = _as_uv(u, v)
+    return _bernstein(_INDEX3, 1.0 - u - v, u, v)
+
+
+def bezier_triangle(control_points, u, v):
+    r"""Evaluate a cubic triangular Bézier patch at parameters ``(u, v)``.
+
+    Parameters
+    ----------
+    control_points : (10, 3) float64
+        :math:`b_{ijk}` in the order of :func:`bezier_control_index` ((10, 2) for a planar patch).
+    u, v : float or array_like
+        Parameters in the reference triangle, broadcast together to a shape ``S``.
+
+    Returns
+    -------
+    (*S, 3) float64
+        :math:`\sigma(u, v) = \sum_{i+j+k=3} \frac{3!}{i!j!k!} w^i u^j v^k b_{ijk}`,
+        :math:`w = 1 - u - v`.
+
+    Notes
+    -----
+    The patch interpolates the corner control points and is tangent there to the control
+    polygon's edges; it lies in the convex hull of the ten control points because the Bernstein
+    polynomials are non-negative and sum to 1 on :math:`\hat T`. Points outside the reference
+    triangle are refused.
+
+    References
+    ----------
+    G. Farin, *Curves and Surfaces for CAGD*, 5th ed., Morgan Kaufmann 2002, chapter 17.
+
+    Examples
+    --------
+    A flat patch (the degree-elevated triangle) reproduces the linear map:
+
+    >>> B = bezier_flat_control_points([[0, 0, 0], [1, 0, 0], [0, 1, 0]])
+    >>> bezier_triangle(B, [0.0, 0.25, 1.0], [0.0, 0.5, 0.0])
+    array([[0.  , 0.  , 0.  ],
+           [0.25, 0.5 , 0.  ],
+           [1.  , 0.  , 0.  ]])
+    """
+    B = _as_control_points(control_points)
+    u, v = _as_uv(u, v)
+    return _bernstein(_INDEX3, 1.0 - u - v, u, v) @ B
+
+
+def bezier_triangle_derivatives(control_points, u, v):
+    r"""Partial derivatives :math:`\sigma_u, \sigma_v` of a cubic Bézier triangle.
+
+    Parameters
+    ----------
+    control_points : (10, 3) float64
+        Control points in the order of :func:`bezier_control_index`.
+    u, v : float or array_like
+        Parameters in the reference triangle, broadcast to a shape ``S``.
+
+    Returns
+    -------
+    sigma_u, sigma_v : (*S, 3) float64
+        Derivatives with respect to ``u`` and ``v`` (``w = 1 - u - v`` varying with them).
+
+    Notes
+    -----
+    Differentiating the Bernstein form gives quadratic Bézier patches of differences,
+
+    .. math::
+
+        \sigma_u = 3 \sum_{i+j+k=2} B^2_{ijk}\,(b_{i,j+1,k} - b_{i+1,j,k}), \qquad
+        \sigma_v = 3 \sum_{i+j+k=2} B^2_{ijk}\,(b_{i,j,k+1} - b_{i+1,j,k}).
+
+    Examples
+    --------
+    >>> B = bezier_flat_control_points([[0, 0, 0], [2, 0, 0], [0, 1, 0]])
+    >>> su, sv = bezier_triangle_derivatives(B, 0.2, 0.3)
+    >>> np.round(su, 12), np.round(sv, 12)
+    (array([2., 0., 0.]), array([0., 1., 0.]))
+    """
+    B = _as_control_points(control_points)
+    u, v = _as_uv(u, v)
+    pos = {tuple(t): r for r, t in enumerate(_INDEX3)}
+    base = np.array([pos[(i + 1, j, k)] for i, j, k in _INDEX2])
+    up = np.array([pos[(i, j + 1, k)] for i, j, k in _INDEX2])
+    vp = np.array([pos[(i, j, k + 1)] for i, j, k in _INDEX2])
+    B2 = _bernstein(_INDEX2, 1.0 - u - v, u, v)
+    return 3.0 * B2 @ (B[up] - B[base]), 3.0 * B2 @ (B[vp] - B[base])
+
+
+def bezier_triangle_normal(control_points, u, v):
+    r"""Unit normal :math:`\sigma_u \times \sigma_v / |\sigma_u \times \sigma_v|` of a 3D patch.
+
+    Parameters
+    ----------
+    control_points : (10, 3) float64
+        Control points in the order of :func:`bezier_control_index`.
+    u, v : float or array_like
+        Parameters in the reference triangle, broadcast to a shape ``S``.
+
+    Returns
+    -------
+    (*S, 3) float64
+        Unit normals, oriented like the corners ``b300, b030, b003`` taken counter-clockwise.
+
+    Notes
+    -----
+    Where the patch is singular (:math:`\sigma_u \times \sigma_v = 0`) the normal is undefined
+    and a :class:`DDGInputError` names the first such parameter.
+
+    Examples
+    --------
+    >>> B = bezier_flat_control_points([[0, 0, 0], [1, 0, 0], [0, 1, 0]])
+    >>> bezier_triangle_normal(B, 0.25, 0.25)
+    array([0., 0., 1.])
+    """
+    B = _as_control_points(control_points)
+    if B.shape[1] != 3:
+        raise DDGInputError(f"control_points should have shape (10, 3) for a normal, got {B.shape}")
+    su, sv = bezier_triangle_derivatives(B, u, v)
+    n = np.cross(su, sv)
+    length = np.linalg.norm(n, axis=-1)
+    scale = float(np.max(np.abs(B - B.mean(axis=0)))) ** 2
+    bad = length <= 1e-14 * max(scale, np.finfo(float).tiny)
+    if np.any(bad):
+        uu, vv = np.broadcast_arrays(np.asarray(u, dtype=float), np.asarray(v, dtype=float))
+        first = np.flatnonzero(np.ravel(bad))[0]
+        raise DDGInputError(
+            f"the patch is singular (sigma_u x sigma_v = 0) at {int(np.sum(bad))} parameter(s); "
+            f"first is (u, v) = ({uu.ravel()[first]}, {vv.ravel()[first]})"
+        )
+    return n / length[..., None]
+
+
+def _as_triangle(T, name="T", dim=None):
+    T = as_vertices(T, name, dim=(2, 3) if dim is None else dim)
+    if T.shape[0] != 3:
+        raise DDGInputError(
+            f"{name} should hold the 3 corners of a triangle (shape (3, 3)), got {T.shape}"
+        )
+    return T
+
+
+def bezier_flat_control_points(T):
+    r"""Control points of the flat triangle ``T`` written as a cubic Bézier patch.
+
+    Parameters
+    ----------
+    T : (3, 3) float64
+        Corners :math:`a_0, a_1, a_2` (at ``w = 1``, ``u = 1``, ``v = 1``).
+
+    Returns
+    -------
+    (10, 3) float64
+        :math:`\hat b_{ijk} = (i\,a_0 + j\,a_1 + k\,a_2) / 3`, in the order of
+        :func:`bezier_control_index`.
+
+    Notes
+    -----
+    Degree elevation of the linear map :math:`\tau(u, v) = w a_0 + u a_1 + v a_2`: with these
+    control points :func:`bezier_triangle` returns exactly :math:`\tau(u, v)` (the Bernstein
+    polynomials reproduce linear functions). The difference between a patch and the flat one is
+    then :math:`\sigma - \tau = \sum B_{ijk} (b_{ijk} - \hat b_{ijk})`.
+
+    Examples
+    --------
+    >>> bezier_flat_control_points([[0, 0, 0], [3, 0, 0], [0, 3, 0]])[[0, 1, 4, 9]]
+    array([[0., 0., 0.],
+           [1., 0., 0.],
+           [1., 1., 0.],
+           [0., 3., 0.]])
+    """
+    T = _as_triangle(T)
+    return (_INDEX3 / 3.0) @ T
+
+
+def bezier_hausdorff_bound(control_points, T=None, kind: str = "displacement") -> float:
+    r"""Upper bound on the Hausdorff distance between a Bézier patch and a flat triangle.
+
+    Parameters
+    ----------
+    control_points : (10, 3) float64
+        Control points :math:`b_{ijk}` in the order of :func:`bezier_control_index`.
+    T : (3, 3) float64, optional
+        The triangle :math:`a_0 a_1 a_2` compared with (corner :math:`a_0` at ``w = 1``, then
+        ``u = 1``, ``v = 1``). Default: the patch's corners ``b300, b030, b003``.
+    kind : {"displacement", "convex_hull"}
+        ``"displacement"``: :math:`\max_{ijk} |b_{ijk} - \hat b_{ijk}|`, the largest distance of a
+        control point from its flat position :math:`\hat b_{ijk} = (i a_0 + j a_1 + k a_2)/3`.
+        ``"convex_hull"``: the bound of the course text,
+        :math:`\max_{l, ijk} |a_l - b_{ijk}|`, the largest distance between a corner of ``T`` and
+        a control point.
+
+    Returns
+    -------
+    float
+        ``d`` with :math:`d_H(T, \sigma(\hat T)) \le d`, in the units of the control points.
+
+    Notes
+    -----
+    *Displacement bound.* The flat triangle is the patch :math:`\tau` with control points
+    :math:`\hat b_{ijk}` (:func:`bezier_flat_control_points`), so for every :math:`(u, v)`
+
+    .. math::
+
+        |\sigma(u, v) - \tau(u, v)| = \Big|\sum B_{ijk}(u, v)(b_{ijk} - \hat b_{ijk})\Big|
+        \le \max_{ijk} |b_{ijk} - \hat b_{ijk}|,
+
+    since the :math:`B_{ijk}` are non-negative and sum to 1. Each point of the patch is that close
+    to a point of ``T`` and vice versa, which bounds both one-sided distances. It is attained when
+    one corner control point is moved normal to ``T``; moving only ``b111`` normal to ``T`` by
+    ``h`` gives a Hausdorff distance of :math:`\max B_{111} \cdot h = (2/9)\, h`, and an edge
+    point ``b210`` gives :math:`(4/9)\, h`.
+
+    *Convex-hull bound* (the course text). The patch lies in the convex hull of its control
+    points, and :math:`x \mapsto |x - a_l|` is convex, so every patch point is within
+    :math:`\max_{ijk} |b_{ijk} - a_l|` of :math:`a_l \in T`; every point of ``T`` is within
+    :math:`\max_l |a_l - b_{300}|` of the patch point :math:`b_{300}`. Because :math:`\hat b_{ijk}`
+    is a convex combination of the corners, the displacement bound is never larger.
+
+    References
+    ----------
+    The course text's section on local parametrization (cubic Bézier triangles and the
+    Hausdorff distance); G. Farin, *Curves and Surfaces for CAGD*, 5th ed., 2002, chapter 17.
+
+    Examples
+    --------
+    Lift the centre control point of the flat unit triangle by 0.9:
+
+    >>> T = np.array([[0.0, 0, 0], [1, 0, 0], [0, 1, 0]])
+    >>> B = bezier_flat_control_points(T)
+    >>> B[4, 2] = 0.9
+    >>> round(bezier_hausdorff_bound(B), 6)
+    0.9
+    >>> round(bezier_hausdorff_bound(B, kind="convex_hull"), 6)
+    1.414214
+    """
+    B = _as_control_points(control_points)
+    check_choice(kind, "kind", ("displacement", "convex_hull"))
+    if T is None:
+        T = B[[0, 6, 9]]
+    else:
+        T = _as_triangle(T, dim=B.shape[1])
+    if kind == "displacement":
+        return float(np.max(np.linalg.norm(B - (_INDEX3 / 3.0) @ T, axis=1)))
+    return float(np.max(np.linalg.norm(B[:, None, :] - T[None, :, :], axis=2)))
