@@ -21,6 +21,7 @@ from collections.abc import Callable
 
 import numpy as np
 
+from .mesh import require_manifold
 from .validation import DDGInputError, as_positive_int
 
 __all__ = [
@@ -520,8 +521,8 @@ def implicit_surface(
         Vectorized function ``fn(X, Y, Z) -> values`` taking three arrays of the same shape. The
         solid is where ``fn < level`` (negative inside, like a signed distance).
     bounds : array_like, shape (2, 3)
-        ``[[xmin, ymin, zmin], [xmax, ymax, zmax]]``; the surface should lie strictly inside,
-        otherwise it is cut open where it leaves the box.
+        ``[[xmin, ymin, zmin], [xmax, ymax, zmax]]``; the surface should lie strictly inside;
+        where the solid reaches the box it is closed off by a flat cap along the box wall.
     resolution : int >= 4
         Grid cells along the longest side of the box; the grid spacing is the same on all axes.
     level : float
@@ -542,7 +543,9 @@ def implicit_surface(
     Uses :func:`skimage.measure.marching_cubes` (Lewiner et al.'s topologically consistent
     variant) with degenerate triangles dropped, then removes vertices no face uses and orients
     the faces by the sign of :math:`\\nabla f \\cdot n` (majority over faces, as marching cubes
-    orients all faces consistently). Smoothing moves each vertex by half its uniform-Laplacian
+    orients all faces consistently), and checks the result with
+    :func:`ddglib.mesh.require_manifold` (edge- and vertex-manifold, consistently oriented).
+    Smoothing moves each vertex by half its uniform-Laplacian
     displacement with the component along :math:`\\nabla f` removed, then takes two Newton steps
     :math:`x \\leftarrow x - (f(x) - \\ell)\\,\\nabla f / \\lVert \\nabla f \\rVert^2` (central
     differences) back onto the level set; the connectivity never changes. Grid values equal to
@@ -625,7 +628,14 @@ def implicit_surface(
     fm = _eval(fn, c - eps * n)
     if np.sum(np.sign(fp - fm)) < 0:
         F = F[:, ::-1]
-    return np.ascontiguousarray(V), np.ascontiguousarray(F)
+    V, F = np.ascontiguousarray(V), np.ascontiguousarray(F)
+    try:
+        return require_manifold(V, F)
+    except DDGInputError as err:  # pragma: no cover - marching cubes output is manifold
+        raise DDGInputError(
+            f"marching cubes gave a mesh that is not a clean surface ({err}); "
+            "raise resolution or move the level slightly"
+        ) from None
 
 
 def _eval(fn, P: np.ndarray) -> np.ndarray:
