@@ -36,7 +36,9 @@ from .validation import (
 __all__ = [
     "setup_notebook",
     "to_pyvista",
+    "parametric_mesh",
     "show_mesh",
+    "show_surface",
     "show_meshes",
     "show_curve_3d",
     "plot_curve",
@@ -413,6 +415,106 @@ def show_mesh(
     if show:
         pl.show()
     return pl
+
+
+def _as_grid_n(n) -> tuple[int, int]:
+    if isinstance(n, (int, np.integer)) and not isinstance(n, bool):
+        n = (n, n)
+    try:
+        nu, nv = n
+    except (TypeError, ValueError):
+        raise DDGInputError(f"n should be an int or a pair (n_u, n_v), got {n!r}") from None
+    return as_positive_int(nu, "n_u"), as_positive_int(nv, "n_v")
+
+
+def parametric_mesh(surface, n=(64, 32), domain=None):
+    """Sample a parametric surface on a grid and triangulate it, for drawing.
+
+    Parameters
+    ----------
+    surface : callable (u, v) -> (..., 3)
+        E.g. a :class:`ddglib.parametric.ParametricSurface`; it is called once on the whole grid.
+    n : int or (int, int)
+        Grid cells along u and along v (the grid has ``(n_u + 1) (n_v + 1)`` vertices).
+    domain : ((u_min, u_max), (v_min, v_max)), optional
+        Default ``surface.domain``. Shrink it a little to stay off singular points (the poles of
+        the sphere) when the surface is to be coloured by a curvature.
+
+    Returns
+    -------
+    V : ((n_u + 1)(n_v + 1), 3) float64
+        Grid points, vertex ``i (n_v + 1) + j`` at ``(u_i, v_j)``.
+    F : (2 n_u n_v, 3) int64
+        Two triangles per grid cell, listed so their normals point along ``x_u × x_v``.
+    U, W : ((n_u + 1)(n_v + 1),) float64
+        The parameters ``u`` and ``v`` of each vertex, to evaluate quantities at.
+
+    Notes
+    -----
+    A drawing mesh: a closed surface keeps its seam (the first and last grid lines are distinct
+    vertices at the same points), so do not compute topology on it; :mod:`ddglib.shapes` makes
+    watertight meshes.
+
+    Examples
+    --------
+    >>> plane = lambda u, v: np.stack([u, v, 0 * u], axis=-1)
+    >>> V, F, U, W = parametric_mesh(plane, n=(2, 1), domain=((0, 2), (0, 1)))
+    >>> V.shape, F.shape
+    ((6, 3), (4, 3))
+    >>> F[0].tolist()
+    [0, 2, 3]
+    """
+    nu, nv = _as_grid_n(n)
+    if domain is None:
+        domain = getattr(surface, "domain", None)
+        if domain is None:
+            raise DDGInputError("domain is needed: the surface has no .domain attribute")
+    if not callable(surface):
+        raise DDGInputError(f"surface should be callable (u, v) -> (..., 3), got {surface!r}")
+    d = np.asarray(domain, dtype=np.float64)
+    if d.shape != (2, 2) or not np.isfinite(d).all() or not (d[:, 0] < d[:, 1]).all():
+        raise DDGInputError(f"domain should be ((u_min, u_max), (v_min, v_max)), got {domain!r}")
+    u = np.linspace(d[0, 0], d[0, 1], nu + 1)
+    v = np.linspace(d[1, 0], d[1, 1], nv + 1)
+    U, W = (a.ravel() for a in np.meshgrid(u, v, indexing="ij"))
+    V = as_vertices(np.asarray(surface(U, W), dtype=np.float64).reshape(-1, 3), "surface(u, v)")
+    idx = np.arange((nu + 1) * (nv + 1)).reshape(nu + 1, nv + 1)
+    a, b = idx[:-1, :-1].ravel(), idx[1:, :-1].ravel()
+    c, e = idx[1:, 1:].ravel(), idx[:-1, 1:].ravel()
+    F = np.concatenate([np.column_stack([a, b, c]), np.column_stack([a, c, e])]).astype(np.int64)
+    return V, F, U, W
+
+
+def show_surface(surface, values=None, *, n=(96, 48), domain=None, **show_mesh_kwargs):
+    """Draw a parametric surface, optionally coloured by a function of the parameters.
+
+    Parameters
+    ----------
+    surface : callable (u, v) -> (..., 3)
+        E.g. a :class:`ddglib.parametric.ParametricSurface`.
+    values : callable (u, v) -> (...) or array, optional
+        The quantity to colour by, e.g.
+        ``lambda u, v: ddg.gaussian_and_mean_curvature(S, u, v)[0]``; or an array of one value per
+        grid vertex (see :func:`parametric_mesh`).
+    n, domain
+        Grid resolution and parameter rectangle, as in :func:`parametric_mesh`.
+    **show_mesh_kwargs
+        Passed to :func:`show_mesh` (``title``, ``symmetric``, ``cmap``, ``clim``, ``plotter``,
+        ``show``, ``scalar_bar_title``, ...).
+
+    Returns
+    -------
+    pyvista.Plotter
+    """
+    V, F, U, W = parametric_mesh(surface, n=n, domain=domain)
+    scalars = None
+    if values is not None:
+        scalars = np.asarray(values(U, W) if callable(values) else values)
+        if scalars.ndim == 0:  # a constant
+            scalars = np.full(U.shape, float(scalars))
+        scalars = scalars.reshape(-1)
+    show_mesh_kwargs.setdefault("smooth_shading", True)
+    return show_mesh(V, F, scalars=scalars, **show_mesh_kwargs)
 
 
 def show_meshes(

@@ -334,3 +334,66 @@ def test_plot_uv_error_paths():
         viz.plot_uv(np.zeros((3, 3)), [[0, 1, 2]])
     with pytest.raises(DDGInputError, match="vertex index 3"):
         viz.plot_uv(UV, [[0, 1, 3]])
+
+
+# ------------------------------------------------------------------ parametric surfaces
+def _torus_fn(R=2.0, r=0.5):
+    def x(u, v):
+        return np.stack(
+            [(R + r * np.cos(v)) * np.cos(u), (R + r * np.cos(v)) * np.sin(u), r * np.sin(v)], -1
+        )
+
+    return x
+
+
+def test_parametric_mesh_grid_and_orientation():
+    x = _torus_fn()
+    V, F, U, W = viz.parametric_mesh(x, n=(24, 12), domain=((0, 2 * np.pi), (0, 2 * np.pi)))
+    assert V.shape == (25 * 13, 3) and F.shape == (2 * 24 * 12, 3) and F.dtype == np.int64
+    np.testing.assert_allclose(V, x(U, W), atol=1e-15)
+    # faces follow x_u × x_v, which points outward on this torus: away from the tube's core circle
+    c = V[F].mean(axis=1)
+    n = np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]])
+    rho = np.hypot(c[:, 0], c[:, 1])
+    core = np.column_stack([2.0 * c[:, 0] / rho, 2.0 * c[:, 1] / rho, np.zeros(len(c))])
+    assert np.all(np.einsum("ij,ij->i", n, c - core) > 0)
+    # total area of the drawing mesh approaches 4π²Rr
+    area = 0.5 * np.linalg.norm(n, axis=1).sum()
+    np.testing.assert_allclose(area, 4 * np.pi**2 * 2.0 * 0.5, rtol=2e-2)
+
+
+def test_parametric_mesh_uses_surface_domain_and_rejects_bad_input():
+    x = _torus_fn()
+    with pytest.raises(DDGInputError, match="domain is needed"):
+        viz.parametric_mesh(x)
+    x.domain = ((0.0, 1.0), (0.0, 1.0))
+    V, F, U, W = viz.parametric_mesh(x, n=3)
+    assert U.max() == 1.0 and W.max() == 1.0 and V.shape == (16, 3)
+    with pytest.raises(DDGInputError, match="domain"):
+        viz.parametric_mesh(x, domain=((1, 0), (0, 1)))
+    with pytest.raises(DDGInputError, match="n_u"):
+        viz.parametric_mesh(x, n=(0, 4))
+    with pytest.raises(DDGInputError, match="n should be"):
+        viz.parametric_mesh(x, n="many")
+    with pytest.raises(DDGInputError, match="callable"):
+        viz.parametric_mesh(np.zeros(3), domain=((0, 1), (0, 1)))
+
+
+def test_show_surface_coloured_by_a_function_of_the_parameters():
+    x = _torus_fn()
+    dom = ((0, 2 * np.pi), (0, 2 * np.pi))
+    pl = viz.show_surface(
+        x,
+        lambda u, v: np.cos(v),
+        domain=dom,
+        n=(32, 16),
+        show=False,
+        off_screen=True,
+        symmetric=True,
+        title="cos v",
+    )
+    assert viz.screenshot(pl).std() > 20.0
+    assert _mesh_actor_association(pl, "cos v") == "point"
+    pl = viz.show_surface(x, 1.0, domain=dom, n=8, show=False, off_screen=True)  # a constant
+    with pytest.raises(DDGInputError, match="one value per vertex"):
+        viz.show_surface(x, np.ones(5), domain=dom, n=8, show=False, off_screen=True)
