@@ -550,7 +550,8 @@ def implicit_surface(
     :math:`x \\leftarrow x - (f(x) - \\ell)\\,\\nabla f / \\lVert \\nabla f \\rVert^2` (central
     differences) back onto the level set; the connectivity never changes. Grid values equal to
     ``level`` are nudged up by a tiny amount so that no vertex sits exactly on a grid node (which
-    would create zero-area faces).
+    would create zero-area faces). Vertices of the cap where the solid meets the box wall are
+    not smoothed.
     The box is padded by one cell of ``+inf``-like values so the surface closes at the box wall.
 
     References
@@ -617,7 +618,9 @@ def implicit_surface(
     remap = np.cumsum(used) - 1
     V, F = V[used], remap[F]
     if n_smooth:
-        V = _smooth_on_level_set(V, F, fn, level, h, n_smooth)
+        # vertices in the padding band (the cap where the solid meets the box wall) stay put
+        inside = np.all((V >= b[0] - 1e-9 * h) & (V <= b[1] + 1e-9 * h), axis=1)
+        V = _smooth_on_level_set(V, F, fn, level, h, n_smooth, inside)
     # orient by the gradient of fn at face centroids (central differences along the face normal)
     P = V[F]
     n = np.cross(P[:, 1] - P[:, 0], P[:, 2] - P[:, 0])
@@ -652,8 +655,11 @@ def _level_set_gradient(fn, P: np.ndarray, h: float) -> np.ndarray:
     return G
 
 
-def _smooth_on_level_set(V, F, fn, level, h, iterations):
-    """Tangential uniform-Laplacian smoothing alternated with Newton projection onto fn = level."""
+def _smooth_on_level_set(V, F, fn, level, h, iterations, free):
+    """Tangential uniform-Laplacian smoothing alternated with Newton projection onto fn = level.
+
+    Only the vertices where ``free`` is True move.
+    """
     from scipy import sparse
 
     n = V.shape[0]
@@ -668,13 +674,13 @@ def _smooth_on_level_set(V, F, fn, level, h, iterations):
         N = G / np.maximum(np.linalg.norm(G, axis=1, keepdims=True), tiny)
         D = (W @ V) / deg[:, None] - V
         D -= np.einsum("ij,ij->i", D, N)[:, None] * N
-        V = V + 0.5 * D
+        V = V + 0.5 * D * free[:, None]
         for _ in range(2):  # Newton steps
             G = _level_set_gradient(fn, V, h)
             gg = np.maximum(np.einsum("ij,ij->i", G, G), tiny)
             step = ((_eval(fn, V) - level) / gg)[:, None] * G
             length = np.linalg.norm(step, axis=1, keepdims=True)
-            V = V - step * np.minimum(1.0, h / np.maximum(length, tiny))
+            V = V - step * np.minimum(1.0, h / np.maximum(length, tiny)) * free[:, None]
     return V
 
 

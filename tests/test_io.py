@@ -334,7 +334,7 @@ def test_download_table_carries_the_manifest_checksums():
         assert commit in url
 
 
-@pytest.mark.parametrize("name", ["kitten.obj", "camelhead.off", "airplane.ply"])
+@pytest.mark.parametrize("name", ["double-torus.obj", "airplane.ply"])
 def test_real_mesh_round_trip_through_every_format(tmp_path, name):
     V, F = _real(name)
     for ext in (".obj", ".off", ".ply"):

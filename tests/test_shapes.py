@@ -384,11 +384,17 @@ def test_implicit_surface_orientation_follows_the_sign_of_fn():
 
 def test_implicit_surface_cut_by_the_box_is_closed_at_the_wall():
     fn = lambda x, y, z: np.sqrt(x**2 + y**2 + z**2) - 1.0  # noqa: E731
-    V, F = implicit_surface(
-        fn, [[0.0, -1.5, -1.5], [1.5, 1.5, 1.5]], resolution=16, smooth_iterations=0
-    )
-    t = _topology(V, F)
-    assert t["boundary_edges"] == 0 and t["chi"] == 2
+    for smooth in (0, 5):
+        V, F = implicit_surface(
+            fn, [[0.0, -1.5, -1.5], [1.5, 1.5, 1.5]], resolution=16, smooth_iterations=smooth
+        )
+        t = _topology(V, F)
+        assert t["boundary_edges"] == 0 and t["chi"] == 2
+        # a half sphere and a cap just beyond the wall x = 0 (in the padding cell)
+        cap = V[:, 0] < 0
+        assert np.all(V[cap, 0] > -0.1) and cap.sum() > 50
+        np.testing.assert_allclose(np.linalg.norm(V[~cap], axis=1), 1.0, atol=0.02)
+        assert _min_angle_deg(V, F) > 0.5
 
 
 # ------------------------------------------------------------------------------------------
