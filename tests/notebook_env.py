@@ -1,4 +1,6 @@
-"""Settings for every test run, the notebooks' kernels included (they inherit this environment).
+"""Environment for every test run, loaded as a pytest plugin (``-p notebook_env`` in pyproject.toml).
+
+The lecture notebooks' kernels inherit it, however pytest is started.
 
 Notebooks executed by the test command render pyvista views as static PNGs off screen, through
 EGL so that VTK prints no X-server warning into the outputs, and matplotlib draws with Agg.
