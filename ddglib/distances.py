@@ -230,6 +230,8 @@ class _TriangleIndex:
                 dist, j = tree.query(
                     P[todo], k=k, distance_upper_bound=float(upper.max()), workers=_WORKERS
                 )
+                if dist.ndim == 1:  # k == 1
+                    dist, j = dist[:, None], j[:, None]
                 dist, j = dist[:, start:], j[:, start:]
                 rows, cols = np.nonzero(dist <= upper[:, None])
                 pi, ti = todo[rows], ids[j[rows, cols]]
@@ -467,7 +469,9 @@ def hausdorff_distance(
     max_rounds = as_positive_int(max_rounds, "max_rounds", minimum=0)
     max_points = as_positive_int(max_points, "max_points")
     if tol is not None:
-        if isinstance(tol, bool) or not np.isscalar(tol) or not np.isfinite(tol) or tol <= 0:
+        if isinstance(tol, bool) or not isinstance(tol, (int, float, np.integer, np.floating)):
+            raise DDGInputError(f"tol should be a positive number or None, got {tol!r}")
+        if not np.isfinite(tol) or tol <= 0:
             raise DDGInputError(f"tol should be a positive number or None, got {tol!r}")
         tol = float(tol)
     lower, upper = _one_sided(VA, FA, _TriangleIndex(VB, FB), samples, tol, max_rounds, max_points)
