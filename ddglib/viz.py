@@ -92,6 +92,8 @@ def setup_notebook(backend: str | None = None) -> str:
 
     Notes
     -----
+    - VTK's default font has no Greek letters, sub- or superscripts or maths symbols: write
+      3D titles in plain ASCII ("k1", "tau", "pi"); matplotlib figures handle Unicode.
     - Sets ``VTK_DEFAULT_OPENGL_WINDOW=vtkEGLRenderWindow`` when it is not set, before any render
       window exists, so VTK renders headless through EGL without first trying X (which prints
       "bad X server connection" into the notebook).
@@ -227,8 +229,8 @@ def _color_limits(values: np.ndarray, clim, symmetric: bool):
         a = a if a > 0 else 1.0
         return (-a, a)
     lo, hi = float(values.min()), float(values.max())
-    if hi - lo <= 1e-12 * max(1.0, abs(hi)):
-        pad = max(1e-12, 1e-3 * abs(hi)) if hi != 0 else 1.0
+    if hi - lo <= 1e-9 * max(1.0, abs(hi)):  # a constant: centre it in a readable range
+        pad = 0.5 * abs(hi) if hi != 0 else 1.0
         lo, hi = lo - pad, hi + pad
     return (lo, hi)
 
