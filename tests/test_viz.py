@@ -175,6 +175,20 @@ def test_show_curve_3d_renders_helix_with_frame():
         P, values=t, vectors={"T": T}, tube_radius=0.03, show=False, off_screen=True
     )
     assert viz.screenshot(pl).std() > 10.0
+
+    def arrow_points(every):
+        pl = viz.show_curve_3d(
+            P, vectors={"T": T}, every=every, show=False, off_screen=True, camera_position="xy"
+        )
+        return sum(
+            a.mapper.dataset.n_points
+            for a in pl.actors.values()
+            if a.mapper.dataset.n_points != len(P)
+        )
+
+    assert arrow_points(1) == 10 * arrow_points(10)  # 80 arrows, then 8
+    with pytest.raises(DDGInputError, match="every"):
+        viz.show_curve_3d(P, vectors=T, every=0, show=False, off_screen=True)
     with pytest.raises(DDGInputError, match="one row per point"):
         viz.show_curve_3d(P, vectors=T[:5], show=False, off_screen=True)
     with pytest.raises(DDGInputError, match="values"):
