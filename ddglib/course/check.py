@@ -1,0 +1,348 @@
+"""``ddg-course check``: the proofs that the course's grading works, run by the test command.
+
+For each assignment:
+
+``structure``
+    the solution notebooks are well formed (:func:`ddglib.course.notebooks.lint_solution`).
+``release``
+    ``exercises/<assignment>`` is exactly what ``ddg-course release`` generates (no drift).
+``no-leak``
+    no line of solution code, hidden test or model answer appears in any file of the release.
+``solution``
+    the solution notebook, submitted as it is, scores full automatic points.
+``release-zero``
+    the released notebook, submitted unchanged, scores zero, and the grader does not fail on it.
+``mistakes``
+    each typical wrong submission of ``tests/submissions/<assignment>.toml`` scores strictly
+    between zero and full and loses its points exactly on the test cells the file names.
+``feedback``
+    no feedback page shows hidden test code, and no test cell shows a value (nbgrader would
+    read a number left as a test cell's output as partial credit).
+
+All submissions of one assignment are autograded in one nbgrader run (one student id each) in a
+temporary course; assignments run in parallel on ``workers`` processes.
+"""
+
+from __future__ import annotations
+
+import shutil
+import tempfile
+import time
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from . import nbgrader_glue as glue
+from . import notebooks as nbs
+from .layout import STUDENT_ID, Course
+from .release import prepare_template, release_differences
+
+__all__ = ["CheckResult", "check_assignment", "run_checks"]
+
+
+@dataclass
+class CheckResult:
+    assignment: str
+    name: str
+    ok: bool
+    details: list[str] = field(default_factory=list)
+    seconds: float = 0.0
+
+    def __str__(self) -> str:
+        head = f"{'PASS' if self.ok else 'FAIL'}  {self.assignment}: {self.name}"
+        return head + "".join(f"\n      - {d}" for d in self.details)
+
+
+def _scan_for_secrets(folder: Path, secrets: dict[str, set[str]]) -> list[str]:
+    found = []
+    markers = ("BEGIN SOLUTION", "END SOLUTION", "BEGIN HIDDEN TESTS", "END HIDDEN TESTS")
+    for path in sorted(p for p in folder.rglob("*") if p.is_file()):
+        text = nbs.visible_text(path)
+        for m in markers:
+            if m in text:
+                found.append(f"{path.name} contains the marker {m!r}")
+        for kind, lines in secrets.items():
+            hits = sorted(s for s in lines if s in text)
+            if hits:
+                found.append(
+                    f"{path.name} contains {len(hits)} line(s) of {kind}, e.g. {hits[0]!r}"
+                )
+    return found
+
+
+def _test_cells_show_values(autograded: Path) -> list[str]:
+    out = []
+    for path in sorted(autograded.glob("*.ipynb")):
+        for cell in nbs.graded_cells(nbs.read(path)):
+            meta = nbs.nbgrader_meta(cell)
+            if cell.cell_type == "code" and meta.get("grade") and not meta.get("solution"):
+                if any(o.get("output_type") == "execute_result" for o in cell.get("outputs", [])):
+                    out.append(
+                        f"{path.name}: test cell {meta['grade_id']} ends with an expression that "
+                        f"shows a value (nbgrader would read a number as partial credit)"
+                    )
+    return out
+
+
+def check_assignment(course: Course, assignment: str, workdir: Path) -> list[CheckResult]:
+    """Run every proof for one assignment in ``workdir``; return one result per proof."""
+    results: list[CheckResult] = []
+    t0 = time.monotonic()
+
+    def add(name, problems, start):
+        results.append(
+            CheckResult(assignment, name, not problems, list(problems), time.monotonic() - start)
+        )
+
+    # structure ---------------------------------------------------------------------------
+    start = time.monotonic()
+    sources = {p.stem: nbs.read(p) for p in course.source_notebooks(assignment)}
+    problems = []
+    for name, nb in sources.items():
+        problems += nbs.lint_solution(nb, f"{assignment}/{name}.ipynb")
+    add("structure", problems, start)
+
+    # release drift and leaks ---------------------------------------------------------------
+    start = time.monotonic()
+    template = prepare_template(course, assignment, workdir / "template")
+    generated = template / "release" / assignment
+    add(
+        "release (exercises/ is what `ddg-course release` generates)",
+        release_differences(generated, course.release / assignment),
+        start,
+    )
+    start = time.monotonic()
+    secrets: dict[str, set[str]] = {"solution": set(), "hidden test": set(), "model answer": set()}
+    for nb in sources.values():
+        for k, v in nbs.secret_lines(nb).items():
+            secrets[k] |= v
+    leak_dirs = [generated] + (
+        [course.release / assignment] if (course.release / assignment).is_dir() else []
+    )
+    problems = []
+    for d in leak_dirs:
+        problems += [f"{d.parent.name}/{d.name}: {p}" for p in _scan_for_secrets(d, secrets)]
+    add("no-leak (no solution code, hidden test or model answer in the release)", problems, start)
+
+    # submissions -------------------------------------------------------------------------------
+    start = time.monotonic()
+    mistakes_file = course.mistakes_dir / f"{assignment}.toml"
+    mistakes = nbs.load_mistakes(mistakes_file) if mistakes_file.exists() else []
+    setup_problems = []
+    if not mistakes:
+        setup_problems.append(
+            f"no wrong submissions described in {mistakes_file.relative_to(course.root)}"
+        )
+    released = {p.stem: nbs.read(p) for p in sorted(generated.glob("*.ipynb"))}
+    subs: dict[str, dict[str, object]] = {
+        "solution": dict(sources),
+        "release": dict(released),
+    }
+    for m in mistakes:
+        sid = f"mistake-{m.name}"
+        if not STUDENT_ID.match(sid) or sid in subs:
+            setup_problems.append(
+                f"mistake name {m.name!r} is not usable (letters, digits, - _ .; unique)"
+            )
+            continue
+        target = m.notebook or next(iter(sources))
+        books = {}
+        try:
+            for name in sources:
+                filled = nbs.filled_submission(released[name], sources[name])
+                books[name] = nbs.apply_mistake(filled, m) if name == target else filled
+        except (nbs.MistakeError, KeyError) as err:
+            setup_problems.append(str(err))
+            continue
+        subs[sid] = books
+    course_dir = template
+    for sid, books in subs.items():
+        for name, nb in books.items():
+            nbs.write(nb, course_dir / "submitted" / sid / assignment / f"{name}.ipynb")
+    run = glue.run_isolated(course_dir, assignment, time_limit=max(600.0, 120.0 * len(subs)))
+    (workdir / "grading.log").write_text(run.log, encoding="utf-8")
+    scores = glue.read_scores(course_dir / "gradebook.db", assignment, list(subs))
+    auto_max = {}
+    for nb in released.values():
+        for c in nbs.graded_cells(nb):
+            meta = nbs.nbgrader_meta(c)
+            if meta.get("grade") and c.cell_type == "code":
+                auto_max[meta["grade_id"]] = float(meta["points"])
+    total_auto = sum(auto_max.values())
+    grading_failed = []
+    if run.timed_out:
+        grading_failed.append(f"grading did not finish within the time limit ({run.seconds:.0f} s)")
+
+    def auto_cells(sid):
+        return {c.grade_id: c for c in scores.get(sid, []) if c.kind == "auto"}
+
+    def autograded_ok(sid):
+        return sid in scores and (course_dir / "autograded" / sid / assignment).is_dir()
+
+    def lost_points(sid):
+        return sorted(g for g, c in auto_cells(sid).items() if c.score < c.max_score)
+
+    def describe_failures(sid, limit=3):
+        """The error messages of the failed test cells of an autograded submission."""
+        out = []
+        for path in sorted((course_dir / "autograded" / sid / assignment).glob("*.ipynb")):
+            for cell in nbs.graded_cells(nbs.read(path)):
+                for o in cell.get("outputs", []):
+                    if o.get("output_type") == "error":
+                        out.append(
+                            f"{nbs.nbgrader_meta(cell)['grade_id']}: {o.get('ename')}: "
+                            f"{str(o.get('evalue'))[:300]}"
+                        )
+        return out[:limit]
+
+    # solution: full marks
+    problems = list(grading_failed)
+    if not autograded_ok("solution"):
+        problems.append(
+            "the solution notebook could not be graded: "
+            + (glue_error(run.log) or "see grading.log")
+        )
+    else:
+        got = sum(c.score for c in auto_cells("solution").values())
+        if abs(got - total_auto) > 1e-9:
+            problems.append(
+                f"the solution scores {got:g} of {total_auto:g} automatic points; failing: "
+                f"{', '.join(lost_points('solution'))}"
+            )
+            problems += describe_failures("solution")
+        problems += _test_cells_show_values(course_dir / "autograded" / "solution" / assignment)
+    add("solution (scores full automatic points)", problems, start)
+
+    # release: zero without failing
+    start = time.monotonic()
+    problems = list(grading_failed)
+    if not autograded_ok("release"):
+        problems.append(
+            "the grader failed on the unchanged release: "
+            + (glue_error(run.log) or "see grading.log")
+        )
+    else:
+        got = sum(c.score for c in auto_cells("release").values())
+        if got != 0:
+            passing = sorted(g for g, c in auto_cells("release").items() if c.score > 0)
+            problems.append(
+                f"the unchanged release scores {got:g} points (tests that pass without any work: "
+                f"{', '.join(passing)})"
+            )
+    add("release-zero (the unchanged exercise scores 0)", problems, start)
+
+    # mistakes: strictly between, losing exactly the named tests
+    start = time.monotonic()
+    problems = list(setup_problems) + list(grading_failed)
+    for m in mistakes:
+        sid = f"mistake-{m.name}"
+        if sid not in subs:
+            continue
+        if not autograded_ok(sid):
+            problems.append(f"{m.name}: could not be graded")
+            continue
+        cells = auto_cells(sid)
+        got = sum(c.score for c in cells.values())
+        lost = set(lost_points(sid))
+        want = set(m.lose)
+        unknown = sorted(want - set(auto_max))
+        if unknown:
+            problems.append(f"{m.name}: names test cells that do not exist: {', '.join(unknown)}")
+        if not 0 < got < total_auto:
+            problems.append(
+                f"{m.name}: scores {got:g} of {total_auto:g}; a wrong submission must score "
+                f"strictly between 0 and full"
+            )
+        if lost != want:
+            extra, missed = sorted(lost - want), sorted(want - lost)
+            text = f"{m.name}: loses points on {', '.join(sorted(lost)) or 'no test'}"
+            if missed:
+                text += (
+                    f"; expected to lose them on {', '.join(missed)} too "
+                    "(the test does not catch the mistake)"
+                )
+            if extra:
+                text += f"; did not expect {', '.join(extra)}"
+            problems.append(text)
+            problems += [f"{m.name}: {d}" for d in describe_failures(sid)]
+    add(
+        f"mistakes ({len(mistakes)} wrong submissions lose points on the tests aimed at them)",
+        problems,
+        start,
+    )
+
+    # feedback: no hidden tests
+    start = time.monotonic()
+    problems = []
+    if not run.feedback_ok:
+        problems.append(
+            "nbgrader generate_feedback failed: " + (glue_error(run.log) or "see grading.log")
+        )
+    fb_secrets = {"hidden test": secrets["hidden test"]}
+    for sid in subs:
+        fb = course_dir / "feedback" / sid / assignment
+        if sid != "solution" and not any(fb.glob("*.html")):
+            if autograded_ok(sid):
+                problems.append(f"no feedback page for {sid}")
+            continue
+        if sid == "solution":
+            continue  # the solution notebook itself holds the hidden tests; it is no student's
+        problems += [f"{sid}: {p}" for p in _scan_for_secrets(fb, fb_secrets)]
+    add("feedback (no hidden test code in what students receive)", problems, start)
+
+    for r in results:
+        r.details = r.details[:20]
+    results.append(
+        CheckResult(
+            assignment,
+            f"timing: {len(subs)} submissions graded in {run.seconds:.1f} s",
+            True,
+            [],
+            time.monotonic() - t0,
+        )
+    )
+    return results
+
+
+def glue_error(log: str) -> str:
+    lines = [ln.split("]", 1)[-1].strip() for ln in log.splitlines() if "[ERROR" in ln]
+    return "; ".join(lines[:3])
+
+
+def run_checks(
+    course: Course,
+    assignments: list[str] | None = None,
+    *,
+    workers: int = 2,
+    keep_work: bool = False,
+    log=print,
+) -> list[CheckResult]:
+    """Run :func:`check_assignment` for each assignment, ``workers`` at a time."""
+    names = assignments or course.assignments()
+    for a in names:
+        course.require(a)
+    root = Path(tempfile.mkdtemp(prefix="ddg-check-"))
+    try:
+
+        def one(a):
+            d = root / a
+            d.mkdir()
+            try:
+                return check_assignment(course, a, d)
+            except Exception as err:  # a proof that cannot run is a failed proof, with the reason
+                return [
+                    CheckResult(a, "check could not run", False, [f"{type(err).__name__}: {err}"])
+                ]
+
+        out = []
+        with ThreadPoolExecutor(max_workers=max(1, workers)) as pool:
+            for res in pool.map(one, names):
+                for r in res:
+                    log(str(r))
+                out += res
+        return out
+    finally:
+        if keep_work:
+            log(f"work folders kept in {root}")
+        else:
+            shutil.rmtree(root, ignore_errors=True)

@@ -1,0 +1,488 @@
+"""The only module of ``ddglib.course`` that talks to nbgrader.
+
+A *course folder* here is a small nbgrader course on disk::
+
+    <course>/nbgrader_config.py      the kit's config with root / folder names overridden
+    <course>/source/<assignment>/    copy of solutions/<assignment>
+    <course>/release/<assignment>/   generated student version
+    <course>/gradebook.db
+    <course>/submitted/<student>/<assignment>/<notebook>.ipynb
+    <course>/autograded/..., <course>/feedback/...
+
+:func:`make_course` builds one; :func:`generate`, :func:`autograde` and :func:`feedback` run
+nbgrader's converters on it in this process; :func:`run_isolated` runs autograde and feedback in a
+child Python process with a wall-clock limit (student code runs there, in nbgrader's kernel);
+:func:`read_scores` reads the gradebook; :func:`merge_submission` copies one student's grades into
+another gradebook by names (assignment, notebook, cell), not by database ids.
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import json
+import logging
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+__all__ = [
+    "CONFIG_NAME",
+    "load_config_values",
+    "write_course_config",
+    "make_course",
+    "generate",
+    "autograde",
+    "feedback",
+    "run_isolated",
+    "IsolatedRun",
+    "CellScore",
+    "read_scores",
+    "merge_submission",
+    "validate_notebook",
+]
+
+CONFIG_NAME = "nbgrader_config.py"
+LOGGER_NAME = "ddglib.course"
+log = logging.getLogger(LOGGER_NAME)
+
+
+# ---------------------------------------------------------------------------------------------
+# configuration
+# ---------------------------------------------------------------------------------------------
+
+
+def _scripts_on_path() -> None:
+    """nbgrader runs the ``alembic`` command when it creates a gradebook: find it beside Python.
+
+    A console script run from a virtual environment that is not activated has the environment's
+    ``bin`` folder off ``PATH``.
+    """
+    bindir = str(Path(sys.executable).parent)
+    parts = os.environ.get("PATH", "").split(os.pathsep)
+    if bindir not in parts:
+        os.environ["PATH"] = os.pathsep.join([bindir, *[p for p in parts if p]])
+
+
+def _load_config(path: Path):
+    from traitlets.config.loader import PyFileConfigLoader
+
+    loader = PyFileConfigLoader(path.name, path=str(path.parent))
+    return loader.load_config()
+
+
+def load_config_values(config_file: Path) -> dict:
+    """The settings of a course's nbgrader_config.py that ddg-course needs (folders, timeout)."""
+    cfg = _load_config(Path(config_file))
+    cd = cfg.CourseDirectory if "CourseDirectory" in cfg else {}
+    timeout = None
+    for section in ("Execute", "ExecutePreprocessor"):
+        if section in cfg and "timeout" in cfg[section]:
+            timeout = cfg[section]["timeout"]
+            break
+    return {
+        "source_directory": cd.get("source_directory", "source"),
+        "release_directory": cd.get("release_directory", "release"),
+        "course_id": cd.get("course_id", ""),
+        "timeout": timeout,
+    }
+
+
+def write_course_config(course_dir: Path, base_config: Path, *, timeout: int | None = None) -> Path:
+    """Write ``course_dir/nbgrader_config.py``: the kit's config, then overrides for this folder.
+
+    The overrides point nbgrader at ``course_dir`` with the standard folder names; ``timeout``
+    (seconds per cell) replaces the kit's cell timeout when given.
+    """
+    course_dir = Path(course_dir).resolve()
+    lines = [
+        Path(base_config).read_text(encoding="utf-8").rstrip(),
+        "",
+        "# ---- overrides for this grading folder (written by ddg-course) ----",
+        f"c.CourseDirectory.root = {str(course_dir)!r}",
+        'c.CourseDirectory.source_directory = "source"',
+        'c.CourseDirectory.release_directory = "release"',
+        'c.CourseDirectory.submitted_directory = "submitted"',
+        'c.CourseDirectory.autograded_directory = "autograded"',
+        'c.CourseDirectory.feedback_directory = "feedback"',
+        f"c.CourseDirectory.db_url = {('sqlite:///' + str(course_dir / 'gradebook.db'))!r}",
+    ]
+    if timeout is not None:
+        lines += [
+            f"c.Execute.timeout = {int(timeout)}",
+            f"c.ExecutePreprocessor.timeout = {int(timeout)}",
+        ]
+    path = course_dir / CONFIG_NAME
+    path.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    return path
+
+
+def make_course(
+    course_dir: Path,
+    base_config: Path,
+    assignment: str,
+    source: Path,
+    release: Path | None = None,
+    gradebook: Path | None = None,
+    timeout: int | None = None,
+) -> Path:
+    """Create a course folder holding ``source`` (optionally ``release`` and a gradebook copy)."""
+    course_dir = Path(course_dir)
+    course_dir.mkdir(parents=True, exist_ok=True)
+    write_course_config(course_dir, base_config, timeout=timeout)
+    _copytree(Path(source), course_dir / "source" / assignment)
+    if release is not None:
+        _copytree(Path(release), course_dir / "release" / assignment)
+    if gradebook is not None:
+        shutil.copy2(gradebook, course_dir / "gradebook.db")
+    return course_dir
+
+
+def _copytree(src: Path, dst: Path) -> None:
+    if dst.exists():
+        shutil.rmtree(dst)
+    shutil.copytree(
+        src, dst, ignore=shutil.ignore_patterns(".ipynb_checkpoints", "__pycache__", "*.pyc")
+    )
+
+
+# ---------------------------------------------------------------------------------------------
+# nbgrader's converters, in this process
+# ---------------------------------------------------------------------------------------------
+
+
+@contextlib.contextmanager
+def _nbgrader_logging(logfile: Path | None, level=logging.INFO):
+    """Send nbgrader's log (the "traitlets" logger) to ``logfile`` while the block runs."""
+    logger = logging.getLogger("traitlets")
+    handler = None
+    old_level, old_propagate = logger.level, logger.propagate
+    if logfile is not None:
+        handler = logging.FileHandler(logfile, encoding="utf-8")
+        handler.setFormatter(logging.Formatter("[%(levelname)s %(asctime)s] %(message)s"))
+        logger.addHandler(handler)
+        logger.propagate = False
+    logger.setLevel(level)
+    try:
+        yield logger
+    finally:
+        if handler is not None:
+            logger.removeHandler(handler)
+            handler.close()
+        logger.setLevel(old_level)
+        logger.propagate = old_propagate
+
+
+def _converter(cls, course_dir: Path, assignment: str, student: str = "*"):
+    from nbgrader.coursedir import CourseDirectory
+
+    _scripts_on_path()
+    cfg = _load_config(Path(course_dir) / CONFIG_NAME)
+    coursedir = CourseDirectory(config=cfg)
+    coursedir.assignment_id = assignment
+    coursedir.student_id = student
+    conv = cls(coursedir=coursedir, config=cfg)
+    conv.force = True
+    return conv
+
+
+def _run_converter(cls, course_dir, assignment, student="*", logfile=None) -> bool:
+    from nbgrader.converters.base import NbGraderException
+
+    with _nbgrader_logging(logfile):
+        conv = _converter(cls, Path(course_dir), assignment, student)
+        try:
+            conv.start()
+        except NbGraderException as err:
+            logging.getLogger("traitlets").error("nbgrader stopped with: %s", err)
+            return False
+    return True
+
+
+def generate(course_dir: Path, assignment: str, logfile: Path | None = None) -> bool:
+    """``nbgrader generate_assignment``: write ``release/<assignment>`` and the gradebook."""
+    from nbgrader.converters import GenerateAssignment
+
+    return _run_converter(GenerateAssignment, course_dir, assignment, ".", logfile)
+
+
+def autograde(
+    course_dir: Path, assignment: str, student: str = "*", logfile: Path | None = None
+) -> bool:
+    """``nbgrader autograde`` for every submission (or one student) of the course folder.
+
+    Returns False when nbgrader reports that some submission failed (for example a kernel that
+    died); the others are graded all the same.
+    """
+    from nbgrader.converters import Autograde
+
+    return _run_converter(Autograde, course_dir, assignment, student, logfile)
+
+
+def feedback(
+    course_dir: Path, assignment: str, student: str = "*", logfile: Path | None = None
+) -> bool:
+    """``nbgrader generate_feedback`` (with HideHiddenTests, named in the config)."""
+    from nbgrader.converters import GenerateFeedback
+
+    return _run_converter(GenerateFeedback, course_dir, assignment, student, logfile)
+
+
+# ---------------------------------------------------------------------------------------------
+# autograde + feedback in a child process, with a wall-clock limit
+# ---------------------------------------------------------------------------------------------
+
+
+@dataclass
+class IsolatedRun:
+    """What happened in the child process that autograded a course folder (and made feedback)."""
+
+    returncode: int | None
+    seconds: float
+    timed_out: bool
+    log: str
+    autograde_ok: bool = False
+    feedback_ok: bool = False
+
+
+def run_isolated(
+    course_dir: Path,
+    assignment: str,
+    *,
+    make_feedback: bool = True,
+    time_limit: float | None = None,
+    python: str | None = None,
+) -> IsolatedRun:
+    """Autograde every submission of ``course_dir`` (then generate feedback) in a child process.
+
+    The child is its own process group; past ``time_limit`` seconds the whole group (the child
+    and the notebook kernels it started) is killed. Its log is ``course_dir/grading.log``.
+    A later sandbox wraps exactly this command line.
+    """
+    course_dir = Path(course_dir).resolve()
+    logfile = course_dir / "grading.log"
+    status_file = course_dir / "grading-status.json"
+    status_file.unlink(missing_ok=True)
+    cmd = [
+        python or sys.executable,
+        "-m",
+        "ddglib.course.nbgrader_glue",
+        "grade",
+        str(course_dir),
+        assignment,
+        "--log",
+        str(logfile),
+        "--status",
+        str(status_file),
+    ]
+    if not make_feedback:
+        cmd.append("--no-feedback")
+    env = dict(os.environ)
+    env.setdefault("PYTHONUNBUFFERED", "1")
+    start = time.monotonic()
+    proc = subprocess.Popen(
+        cmd,
+        cwd=course_dir,
+        env=env,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        stdin=subprocess.DEVNULL,
+        start_new_session=True,
+    )
+    timed_out = False
+    try:
+        out, _ = proc.communicate(timeout=time_limit)
+    except subprocess.TimeoutExpired:
+        timed_out = True
+        with contextlib.suppress(ProcessLookupError):
+            os.killpg(proc.pid, signal.SIGKILL)
+        out, _ = proc.communicate()
+    finally:
+        with contextlib.suppress(ProcessLookupError):  # kernels left behind by the child
+            os.killpg(proc.pid, signal.SIGKILL)
+    seconds = time.monotonic() - start
+    text = out.decode("utf-8", "replace") if out else ""
+    if logfile.exists():
+        text = logfile.read_text(encoding="utf-8", errors="replace") + text
+    run = IsolatedRun(returncode=proc.returncode, seconds=seconds, timed_out=timed_out, log=text)
+    if status_file.exists():
+        status = json.loads(status_file.read_text())
+        run.autograde_ok = bool(status.get("autograde"))
+        run.feedback_ok = bool(status.get("feedback"))
+    return run
+
+
+# ---------------------------------------------------------------------------------------------
+# gradebook
+# ---------------------------------------------------------------------------------------------
+
+
+@dataclass
+class CellScore:
+    """One graded cell of one student's notebook."""
+
+    notebook: str
+    grade_id: str
+    kind: str  # "auto" (a code test cell) | "manual" (a written answer or task)
+    score: float
+    max_score: float
+    needs_manual_grade: bool
+    auto_score: float | None = None
+    manual_score: float | None = None
+
+
+@dataclass
+class SubmissionScores:
+    student_id: str
+    cells: list[CellScore] = field(default_factory=list)
+
+    def to_dict(self):
+        return asdict(self)
+
+
+def _db_url(course_dir: Path) -> str:
+    return "sqlite:///" + str(Path(course_dir).resolve() / "gradebook.db")
+
+
+def read_scores(
+    db: Path, assignment: str, students: list[str] | None = None
+) -> dict[str, list[CellScore]]:
+    """Per-cell scores of each student's submission of ``assignment`` in the gradebook ``db``.
+
+    Students without an autograded submission are left out.
+    """
+    from nbgrader.api import Gradebook, MissingEntry
+
+    out: dict[str, list[CellScore]] = {}
+    with Gradebook("sqlite:///" + str(Path(db).resolve())) as gb:
+        ids = students if students is not None else [s.id for s in gb.students]
+        for sid in ids:
+            try:
+                sub = gb.find_submission(assignment, sid)
+            except MissingEntry:
+                continue
+            cells = []
+            for nb in sub.notebooks:
+                for g in nb.grades:
+                    kind = "auto" if g.cell_type == "code" else "manual"
+                    cells.append(
+                        CellScore(
+                            notebook=nb.name,
+                            grade_id=g.name,
+                            kind=kind,
+                            score=float(g.score or 0.0),
+                            max_score=float(g.max_score),
+                            needs_manual_grade=bool(g.needs_manual_grade),
+                            auto_score=g.auto_score,
+                            manual_score=g.manual_score,
+                        )
+                    )
+            out[sid] = cells
+    return out
+
+
+def merge_submission(src_db: Path, dst_db: Path, assignment: str, student: str) -> None:
+    """Copy ``student``'s submission of ``assignment`` from ``src_db`` into ``dst_db``.
+
+    Rows are matched by names (notebook, cell), so the two gradebooks only need the same
+    assignment, not the same database ids. An earlier submission of the student in ``dst_db`` is
+    replaced.
+    """
+    from nbgrader.api import Gradebook, MissingEntry
+
+    _scripts_on_path()
+    with (
+        Gradebook("sqlite:///" + str(Path(src_db).resolve())) as src,
+        Gradebook("sqlite:///" + str(Path(dst_db).resolve())) as dst,
+    ):
+        s_sub = src.find_submission(assignment, student)
+        s_student = s_sub.student
+        dst.update_or_create_student(
+            student,
+            first_name=s_student.first_name,
+            last_name=s_student.last_name,
+            email=s_student.email,
+        )
+        with contextlib.suppress(MissingEntry):
+            dst.remove_submission(assignment, student)
+        d_sub = dst.add_submission(assignment, student, timestamp=s_sub.timestamp)
+        d_sub.extension = s_sub.extension
+        for s_nb in s_sub.notebooks:
+            d_nb = dst.find_submission_notebook(s_nb.name, assignment, student)
+            d_nb.flagged = s_nb.flagged
+            d_nb.late_submission_penalty = s_nb.late_submission_penalty
+            for g in s_nb.grades:
+                d = dst.find_grade(g.name, s_nb.name, assignment, student)
+                d.auto_score, d.manual_score = g.auto_score, g.manual_score
+                d.extra_credit, d.needs_manual_grade = g.extra_credit, g.needs_manual_grade
+            for cm in s_nb.comments:
+                d = dst.find_comment(cm.name, s_nb.name, assignment, student)
+                d.auto_comment, d.manual_comment = cm.auto_comment, cm.manual_comment
+        dst.db.commit()
+
+
+# ---------------------------------------------------------------------------------------------
+# validation (nbgrader validate exits 0 even when tests fail: use its Validator)
+# ---------------------------------------------------------------------------------------------
+
+
+def validate_notebook(path: Path, timeout: int | None = None) -> dict:
+    """Run nbgrader's Validator on a notebook; return its result dict.
+
+    The dict is empty when every test passes; it has ``failed`` (cells whose tests fail),
+    ``changed`` (locked cells that were edited) or ``type_changed`` entries otherwise.
+    """
+    import io
+
+    from nbgrader.validator import Validator
+    from traitlets.config import Config
+
+    cfg = Config()
+    if timeout is not None:
+        cfg.Execute.timeout = int(timeout)
+        cfg.ExecutePreprocessor.timeout = int(timeout)
+    v = Validator(config=cfg)
+    v.stream = io.StringIO()
+    with _nbgrader_logging(None, level=logging.WARNING):
+        return v.validate(str(path))
+
+
+# ---------------------------------------------------------------------------------------------
+# child-process entry point: python -m ddglib.course.nbgrader_glue grade COURSE ASSIGNMENT
+# ---------------------------------------------------------------------------------------------
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m ddglib.course.nbgrader_glue")
+    sub = parser.add_subparsers(dest="cmd", required=True)
+    g = sub.add_parser(
+        "grade", help="autograde every submission of a course folder, then make feedback"
+    )
+    g.add_argument("course")
+    g.add_argument("assignment")
+    g.add_argument("--log")
+    g.add_argument("--status")
+    g.add_argument("--no-feedback", action="store_true")
+    args = parser.parse_args(argv)
+    logfile = Path(args.log) if args.log else None
+    status = {"autograde": False, "feedback": False}
+
+    def save():
+        if args.status:
+            Path(args.status).write_text(json.dumps(status))
+
+    status["autograde"] = autograde(Path(args.course), args.assignment, "*", logfile)
+    save()
+    if not args.no_feedback:
+        status["feedback"] = feedback(Path(args.course), args.assignment, "*", logfile)
+        save()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
