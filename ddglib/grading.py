@@ -756,13 +756,16 @@ def compare(
     sign=None,
     item: str | None = None,
     time_limit: float | None = None,
+    fields: tuple[str, ...] | None = None,
     **kwargs,
 ):
     """Run ``ddglib.<name>`` and the student's ``name`` on the same input and compare the results.
 
     The check follows the reference's type: sparse matrix, array, integer, float, or a (named)
-    tuple compared field by field. ``sign`` may be a dict from field name to sign mode for
-    tuples (e.g. ``{"d1": "rows"}``). Returns None, so that a test cell ending with it shows no
+    tuple compared field by field (``fields`` names the entries of a plain tuple, e.g.
+    ``("E", "F", "G")``). ``sign`` may be a dict from field name to sign mode for tuples (e.g.
+    ``{"d1": "rows"}``). ``mesh``, ``rtol``, ``atol``, ``sign``, ``item``, ``time_limit`` and
+    ``fields`` are this helper's own keywords; the others go to both functions. Returns None, so that a test cell ending with it shows no
     value (nbgrader reads a number shown by a test cell as partial credit); use :func:`call` for
     the student's result.
     """
@@ -771,14 +774,19 @@ def compare(
     reference = getattr(ddglib, name)
     expected = reference(*copy.deepcopy(args), **copy.deepcopy(kwargs))
     got = _call(_caller_globals(1), name, args, kwargs, mesh, time_limit)
-    _compare_value(got, expected, what=name, mesh=mesh, rtol=rtol, atol=atol, sign=sign, item=item)
+    _compare_value(
+        got, expected, what=name, mesh=mesh, rtol=rtol, atol=atol, sign=sign, item=item,
+        fields=fields,
+    )
 
 
-def _compare_value(got, expected, *, what, mesh, rtol, atol, sign, item):
+def _compare_value(got, expected, *, what, mesh, rtol, atol, sign, item, fields=None):
     if sp.issparse(expected):
         check_sparse(got, expected, what=what, mesh=mesh, rtol=rtol, atol=atol)
     elif isinstance(expected, tuple):
-        fields = getattr(expected, "_fields", None) or [str(i) for i in range(len(expected))]
+        fields = (
+            getattr(expected, "_fields", None) or fields or [str(i) for i in range(len(expected))]
+        )
         if not isinstance(got, tuple) or len(got) != len(expected):
             _fail(
                 what,
