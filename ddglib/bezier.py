@@ -166,7 +166,7 @@ def bezier_triangle(control_points, u, v):
 
     References
     ----------
-    G. Farin, *Curves and Surfaces for CAGD*, 5th ed., Morgan Kaufmann 2002, chapter 17.
+    G. Farin, *Curves and Surfaces for CAGD*, 5th ed., Morgan Kaufmann 2002 (triangular patches).
 
     Examples
     --------
@@ -323,7 +323,7 @@ def bezier_hausdorff_bound(control_points, T=None, kind: str = "displacement") -
     kind : {"displacement", "convex_hull"}
         ``"displacement"``: :math:`\max_{ijk} |b_{ijk} - \hat b_{ijk}|`, the largest distance of a
         control point from its flat position :math:`\hat b_{ijk} = (i a_0 + j a_1 + k a_2)/3`.
-        ``"convex_hull"``: the bound of the course text,
+        ``"convex_hull"``: the classical convex-hull bound,
         :math:`\max_{l, ijk} |a_l - b_{ijk}|`, the largest distance between a corner of ``T`` and
         a control point.
 
@@ -348,7 +348,7 @@ def bezier_hausdorff_bound(control_points, T=None, kind: str = "displacement") -
     ``h`` gives a Hausdorff distance of :math:`\max B_{111} \cdot h = (2/9)\, h`, and an edge
     point ``b210`` gives :math:`(4/9)\, h`.
 
-    *Convex-hull bound* (the course text). The patch lies in the convex hull of its control
+    *Convex-hull bound.* The patch lies in the convex hull of its control
     points, and :math:`x \mapsto |x - a_l|` is convex, so every patch point is within
     :math:`\max_{ijk} |b_{ijk} - a_l|` of :math:`a_l \in T`; every point of ``T`` is within
     :math:`\max_l |a_l - b_{300}|` of the patch point :math:`b_{300}`. Because :math:`\hat b_{ijk}`
@@ -356,8 +356,8 @@ def bezier_hausdorff_bound(control_points, T=None, kind: str = "displacement") -
 
     References
     ----------
-    The course text's section on local parametrization (cubic Bézier triangles and the
-    Hausdorff distance); G. Farin, *Curves and Surfaces for CAGD*, 5th ed., 2002, chapter 17.
+    G. Farin, *Curves and Surfaces for CAGD*, 5th ed., Morgan Kaufmann 2002 (the convex hull
+    property of Bézier patches).
 
     Examples
     --------

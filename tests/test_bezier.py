@@ -183,7 +183,7 @@ def test_bound_by_hand():
     assert bezier_hausdorff_bound(B) == 0.0
     B[ROW[1, 2, 0]] += [0.0, 0.0, 0.4]
     assert bezier_hausdorff_bound(B) == pytest.approx(0.4, rel=1e-14)
-    # the course text's bound: largest corner-to-control-point distance
+    # the convex-hull bound: largest corner-to-control-point distance
     C = B[:, None, :] - T0[None, :, :]
     expected = np.linalg.norm(C, axis=2).max()
     np.testing.assert_allclose(bezier_hausdorff_bound(B, kind="convex_hull"), expected, rtol=1e-14)
