@@ -1,3 +1,715 @@
-"""(being written)"""
+"""Discrete differential operators on triangle meshes: areas, normals, angles, gradient, Laplacians.
 
-__all__: list[str] = []
+Everything here is built from per-face and per-corner quantities and assembled with
+``np.bincount`` or COO -> CSR sparse matrices. A per-corner array has shape (m, 3); its column
+``i`` belongs to corner ``F[:, i]``. "The edge opposite corner i" runs from ``F[:, i+1]`` to
+``F[:, i+2]`` (indices mod 3), so it is oriented counter-clockwise with the face.
+
+Sign conventions, shared with the rest of ddglib:
+
+* faces listed counter-clockwise seen from outside have outward normals
+  ``(V[F1] - V[F0]) x (V[F2] - V[F0])``;
+* :func:`cotan_laplacian` is the *integrated*, negative semi-definite operator
+  (``(L f)_i ≈ ∫_{cell i} Δf dA``, ``L @ ones = 0``), the same matrix as ``igl.cotmatrix``;
+  ``M⁻¹ L`` with :func:`mass_matrix` is the pointwise Laplace-Beltrami operator and
+  ``M⁻¹ L V ≈ Δx = -2 H n``.
+
+Sparse matrices are returned as ``scipy.sparse.csr_matrix`` (``@`` is the matrix product).
+"""
+
+from __future__ import annotations
+
+from functools import cached_property
+
+import numpy as np
+import scipy.sparse as sp
+
+from .mesh import edges
+from .validation import (
+    DDGInputError,
+    as_faces,
+    as_mesh,
+    as_positive_int,
+    as_vertex_values,
+    check_choice,
+)
+
+__all__ = [
+    "face_areas",
+    "face_normals",
+    "corner_angles",
+    "cotangent_weights",
+    "vertex_normals",
+    "gradient",
+    "uniform_laplacian",
+    "cotan_laplacian",
+    "mass_matrix",
+    "dirichlet_energy",
+]
+
+NORMAL_WEIGHTINGS = ("uniform", "area", "angle", "max")
+MASS_KINDS = ("barycentric", "voronoi", "mixed")
+
+
+# ---------------------------------------------------------------------------------------------
+# private helpers: they take arrays that a public function has already validated
+# ---------------------------------------------------------------------------------------------
+
+
+# Faces per block when per-corner values are summed into vertices: small enough that every
+# temporary of a block stays in cache, large enough that the per-block overhead is negligible.
+_BLOCK = 1 << 16
+
+
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Cross products of the columns of two (3, k) arrays."""
+    out = np.empty_like(a)
+    out[0] = a[1] * b[2] - a[2] * b[1]
+    out[1] = a[2] * b[0] - a[0] * b[2]
+    out[2] = a[0] * b[1] - a[1] * b[0]
+    return out
+
+
+def _dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Dot products of the columns of two (3, k) arrays."""
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+
+class _Geometry:
+    """Per-face and per-corner quantities of (a block of faces of) a validated mesh.
+
+    Each quantity is computed once, on first use. Arrays are corner-major, shape (3, m): row
+    ``i`` belongs to corner ``F[:, i]`` (or to the edge opposite it); a 3-vector per face is
+    (3, m) with rows x, y, z, and one per vertex (3, n). Flat contiguous rows keep the numpy
+    arithmetic fast (``np.take`` along rows, no ``np.roll`` or small-axis ``einsum``).
+    """
+
+    def __init__(self, V: np.ndarray, F: np.ndarray, VT: np.ndarray | None = None):
+        self.V, self.F = V, F
+        self.n, self.m = V.shape[0], F.shape[0]
+        self.FT = np.ascontiguousarray(F.T)  # (3, m) vertex of each corner
+        self.VT = np.ascontiguousarray(V.T) if VT is None else VT  # (3, n) coordinates
+
+    def at_corner(self, X: np.ndarray, i: int) -> np.ndarray:
+        """Per-vertex data X, (3, n) or (n,), taken at corner i of every face."""
+        return np.take(X, self.FT[i], axis=-1)
+
+    @cached_property
+    def edges(self) -> list[np.ndarray]:
+        """``edges[i]`` (3, m): the edge opposite corner i, from ``F[:, i+1]`` to ``F[:, i+2]``."""
+        P = [self.at_corner(self.VT, i) for i in range(3)]
+        return [P[2] - P[1], P[0] - P[2], P[1] - P[0]]
+
+    @cached_property
+    def cross(self) -> np.ndarray:
+        """(3, m): ``(v1 − v0) × (v2 − v0) = e_1 × e_2``; its length is twice the area."""
+        return _cross(self.edges[1], self.edges[2])
+
+    @cached_property
+    def dbl(self) -> np.ndarray:
+        """(m,) twice the face areas."""
+        return np.sqrt(_dot(self.cross, self.cross))
+
+    @cached_property
+    def normals(self) -> np.ndarray:
+        """(3, m) unit face normals."""
+        return self.cross / self.dbl
+
+    @cached_property
+    def sqlen(self) -> np.ndarray:
+        """(3, m) squared length of the edge opposite each corner."""
+        return np.stack([_dot(e, e) for e in self.edges])
+
+    @cached_property
+    def dots(self) -> np.ndarray:
+        """(3, m) ``a·b`` for the two edges leaving each corner (law of cosines on the lengths)."""
+        s = self.sqlen
+        return np.stack([0.5 * (s[(i + 1) % 3] + s[(i + 2) % 3] - s[i]) for i in range(3)])
+
+    @cached_property
+    def cot(self) -> np.ndarray:
+        """(3, m) cotangent of the angle at each corner: ``a·b / |a × b|``, ``|a × b| = 2A``."""
+        return self.dots / self.dbl
+
+    @cached_property
+    def angles(self) -> np.ndarray:
+        """(3, m) corner angles ``atan2(|a × b|, a·b)``, accurate near 0 and π."""
+        return np.arctan2(self.dbl, self.dots)
+
+    def corner_areas(self, kind: str) -> np.ndarray:
+        """(3, m) share of each face's area given to each corner; columns sum to the area."""
+        if kind == "barycentric":
+            return np.broadcast_to(self.dbl / 6.0, (3, self.m))
+        # Circumcentric share of corner i: (|e_{i,i+1}|² cot θ_{i+2} + |e_{i,i+2}|² cot θ_{i+1})/8
+        # where e_{i,i+1} is the edge opposite corner i+2.
+        w = self.sqlen * self.cot
+        vor = np.stack([0.125 * (w[(i + 1) % 3] + w[(i + 2) % 3]) for i in range(3)])
+        if kind == "voronoi":
+            return vor
+        obtuse = self.cot < 0  # cos θ < 0, the same test as libigl's massmatrix
+        any_obtuse = obtuse[0] | obtuse[1] | obtuse[2]
+        quarter = 0.125 * self.dbl  # A / 4
+        vor[:, any_obtuse] = quarter[any_obtuse]
+        vor[obtuse] = np.broadcast_to(2.0 * quarter, (3, self.m))[obtuse]
+        return vor
+
+    def normal_terms(self, weighting: str) -> list[np.ndarray]:
+        """Per-corner ``α n_T`` (three (3, m) arrays, x, y, z) and the weights ``α`` (3, m)."""
+        if weighting == "uniform":
+            w = np.ones((3, self.m))
+        elif weighting == "area":
+            w = np.broadcast_to(self.dbl, (3, self.m))
+        elif weighting == "angle":
+            w = self.angles
+        else:  # "max": sin θ / (|a| |b|) = 2A / (|a|² |b|²), a and b the edges leaving the corner
+            s = self.sqlen
+            w = np.stack([self.dbl / (s[(i + 1) % 3] * s[(i + 2) % 3]) for i in range(3)])
+        return [w * self.normals[c] for c in range(3)] + [w]
+
+    def vertex_sum(self, corner_values: np.ndarray) -> np.ndarray:
+        """Sum (3, m) per-corner values into their vertices: (n,)."""
+        return np.bincount(self.FT.ravel(), weights=np.ravel(corner_values), minlength=self.n)
+
+    def cotan_laplacian(self) -> sp.csr_matrix:
+        n = self.n
+        half = 0.5 * self.cot.ravel()
+        # corner i weighs the edge opposite it, from F[:, i+1] to F[:, i+2]
+        a = self.FT[[1, 2, 0]].ravel()
+        b = self.FT[[2, 0, 1]].ravel()
+        rows = np.concatenate([a, b])
+        cols = np.concatenate([b, a])
+        off = sp.csr_matrix((np.concatenate([half, half]), (rows, cols)), shape=(n, n))
+        diag = -np.asarray(off.sum(axis=1)).ravel()
+        L = (off + sp.diags(diag, format="csr")).tocsr()
+        L.sort_indices()
+        return L
+
+
+def _blocks(V: np.ndarray, F: np.ndarray, nondegenerate: bool = True, block: int | None = None):
+    """Yield the :class:`_Geometry` of consecutive blocks of faces of a validated mesh.
+
+    Each block's ``start`` attribute is the index of its first face. With ``nondegenerate``,
+    faces of (numerically) zero area are refused with the rule and the message of
+    ``as_mesh(..., nondegenerate=True)``: the areas are needed anyway, so they are computed here
+    once instead of a second time inside ``as_mesh``.
+    """
+    block = _BLOCK if block is None else max(int(block), 1)
+    VT = np.ascontiguousarray(V.T)
+    scale = float(np.sum((V.max(axis=0) - V.min(axis=0)) ** 2))
+    limit = 2e-14 * max(scale, np.finfo(float).tiny)
+    for start in range(0, F.shape[0], block):
+        g = _Geometry(V, F[start : start + block], VT)
+        g.start = start
+        if nondegenerate and np.any(g.dbl <= limit):
+            as_mesh(V, F, nondegenerate=True)  # raises, naming the first zero-area face
+            raise DDGInputError("F has faces of zero area")  # not reached while the rules agree
+        yield g
+
+
+def _geometry(V, F, nondegenerate: bool = True) -> _Geometry:
+    """Validate ``(V, F)`` and return the :class:`_Geometry` of all its faces."""
+    V, F = as_mesh(V, F)
+    return next(_blocks(V, F, nondegenerate, block=F.shape[0]))
+
+
+class _CornerSums:
+    """Collect per-corner values block by block, then sum them into vertices in one go.
+
+    ``add(g, j, values)`` stores the (3, m_block) values of quantity ``j`` for block ``g``;
+    ``sums()`` returns the (k, n) vertex sums (one ``np.bincount`` per quantity).
+    """
+
+    def __init__(self, F: np.ndarray, n: int, k: int):
+        self.FT, self.n = np.ascontiguousarray(F.T), n
+        self.values = [np.empty((3, F.shape[0])) for _ in range(k)]
+
+    def add(self, g: _Geometry, j: int, values: np.ndarray) -> None:
+        self.values[j][:, g.start : g.start + g.m] = values
+
+    def sums(self) -> np.ndarray:
+        idx = self.FT.ravel()
+        n = self.n
+        return np.stack([np.bincount(idx, weights=v.ravel(), minlength=n) for v in self.values])
+
+
+def _vertex_sums(V: np.ndarray, F: np.ndarray, corner_values, k: int, nondegenerate: bool = True):
+    """(k, n) vertex sums of the k per-corner (3, m) arrays ``corner_values(g)`` returns.
+
+    ``V, F`` must be validated already; the faces are processed block by block.
+    """
+    acc = _CornerSums(F, V.shape[0], k)
+    for g in _blocks(V, F, nondegenerate):
+        for j, values in enumerate(corner_values(g)):
+            acc.add(g, j, values)
+    return acc.sums()
+
+
+def _unit_normals(S: np.ndarray, weight: np.ndarray) -> np.ndarray:
+    """Normalize summed vertex normals S (3, n) with total weights (n,); 0 where weight is 0."""
+    length = np.sqrt(_dot(S, S))
+    used = weight > 0
+    cancel = used & (length <= 1e-12 * weight)
+    if cancel.any():
+        i = int(np.flatnonzero(cancel)[0])
+        raise DDGInputError(
+            f"the face normals around {int(cancel.sum())} vertex/vertices cancel out, so no "
+            "vertex normal is defined there (folded or inconsistently oriented faces); first "
+            f"is vertex {i}"
+        )
+    return np.divide(S, length, out=np.zeros_like(S), where=used)
+
+
+# ---------------------------------------------------------------------------------------------
+# public API
+# ---------------------------------------------------------------------------------------------
+
+
+def face_areas(V, F) -> np.ndarray:
+    """Area of every triangle.
+
+    Parameters
+    ----------
+    V : (n, 3) float64
+        Vertex positions.
+    F : (m, 3) int64
+        Triangles, 0-based vertex indices.
+
+    Returns
+    -------
+    A : (m,) float64
+        Face areas, in units of length². A face with collinear vertices has area 0 (it is not
+        rejected here; functions that divide by areas are).
+
+    Notes
+    -----
+    :math:`A_f = \\tfrac12 \\lVert (v_1 - v_0) \\times (v_2 - v_0) \\rVert`.
+
+    Examples
+    --------
+    >>> V = [[0, 0, 0], [1, 0, 0], [0, 1, 0]]
+    >>> face_areas(V, [[0, 1, 2]])
+    array([0.5])
+    """
+    return 0.5 * _geometry(V, F, nondegenerate=False).dbl
+
+
+def face_normals(V, F) -> np.ndarray:
+    """Unit normal of every triangle, outward for counter-clockwise faces.
+
+    Parameters
+    ----------
+    V : (n, 3) float64
+        Vertex positions.
+    F : (m, 3) int64
+        Triangles; faces of zero area are rejected (their normal is undefined).
+
+    Returns
+    -------
+    N : (m, 3) float64
+        Unit vectors :math:`n_f = c / \\lVert c \\rVert` with
+        :math:`c = (v_1 - v_0) \\times (v_2 - v_0)`. Dimensionless. Reversing the order of a
+        face's vertices flips its normal.
+
+    Raises
+    ------
+    DDGInputError
+        Bad shapes or indices, or a face of zero area.
+
+    Examples
+    --------
+    >>> V = [[0, 0, 0], [1, 0, 0], [0, 1, 0]]
+    >>> face_normals(V, [[0, 1, 2]])
+    array([[0., 0., 1.]])
+    """
+    return np.ascontiguousarray(_geometry(V, F).normals.T)
+
+
+def corner_angles(V, F) -> np.ndarray:
+    """Interior angle of every triangle at each of its three corners.
+
+    Parameters
+    ----------
+    V : (n, 3) float64
+        Vertex positions.
+    F : (m, 3) int64
+        Triangles; faces of zero area are rejected.
+
+    Returns
+    -------
+    theta : (m, 3) float64
+        ``theta[f, i]`` is the angle, in radians, at corner ``F[f, i]``. Each row sums to π.
+
+    Notes
+    -----
+    With :math:`a, b` the two edge vectors leaving the corner,
+    :math:`\\theta = \\operatorname{atan2}(\\lVert a \\times b \\rVert, a \\cdot b)`, which stays
+    accurate for angles near 0 and π, where :math:`\\arccos` loses digits.
+
+    Examples
+    --------
+    >>> V = [[0, 0, 0], [1, 0, 0], [0, 1, 0]]
+    >>> np.round(np.degrees(corner_angles(V, [[0, 1, 2]])), 6)
+    array([[90., 45., 45.]])
+    """
+    return np.ascontiguousarray(_geometry(V, F).angles.T)
+
+
+def cotangent_weights(V, F) -> np.ndarray:
+    """Cotangent of the angle at each corner: the weight of the edge opposite that corner.
+
+    Parameters
+    ----------
+    V : (n, 3) float64
+        Vertex positions.
+    F : (m, 3) int64
+        Triangles; faces of zero area are rejected (the cotangent of a zero angle is infinite).
+
+    Returns
+    -------
+    cot : (m, 3) float64
+        ``cot[f, i] = cot θ_i``, the angle at corner ``F[f, i]``. It belongs to the edge opposite
+        that corner, from ``F[f, i+1]`` to ``F[f, i+2]``. Negative at obtuse angles.
+
+    Notes
+    -----
+    :math:`\\cot\\theta = \\frac{a \\cdot b}{\\lVert a \\times b \\rVert}` with :math:`a, b` the
+    edges leaving the corner; :math:`\\lVert a \\times b\\rVert = 2A_f` is the same at all three
+    corners.
+    Dimensionless and invariant under scaling.
+
+    Examples
+    --------
+    >>> V = [[0, 0, 0], [1, 0, 0], [0, 1, 0]]
+    >>> np.round(cotangent_weights(V, [[0, 1, 2]]), 6)
+    array([[0., 1., 1.]])
+    """
+    return np.ascontiguousarray(_geometry(V, F).cot.T)
+
+
+def vertex_normals(V, F, weighting: str = "angle") -> np.ndarray:
+    """Unit vertex normals as weighted averages of the normals of the faces around each vertex.
+
+    Parameters
+    ----------
+    V : (n, 3) float64
+        Vertex positions.
+    F : (m, 3) int64
+        Triangles, consistently oriented; faces of zero area are rejected.
+    weighting : {"angle", "area", "uniform", "max"}
+        Weight :math:`\\alpha_T` of face T at the vertex: its corner angle :math:`\\theta_T` there
+        (default), its area, 1, or Max's weight
+        :math:`\\sin\\theta_T / (\\lVert a \\rVert \\lVert b \\rVert)` with :math:`a, b` the two
+        edges of T at the vertex.
+
+    Returns
+    -------
+    N : (n, 3) float64
+        Unit normals. Rows of vertices no face uses are 0 (not NaN).
+
+    Raises
+    ------
+    DDGInputError
+        Bad input, a zero-area face, an unknown ``weighting``, or a vertex whose weighted face
+        normals sum to zero (folded or inconsistently oriented faces).
+
+    Notes
+    -----
+    .. math:: n_i = \\frac{\\sum_{T \\ni i} \\alpha_T n_T}
+                         {\\lVert \\sum_{T \\ni i} \\alpha_T n_T \\rVert}
+
+    The angle weights approximate averaging over a small geodesic disk and do not change when a
+    face is split; area weights are cheapest (the unnormalized cross products); uniform weights
+    ignore the geometry. The first three match ``igl.per_vertex_normals`` with the ANGLE, AREA
+    and UNIFORM weighting types. Max's weights (``"max"``) give the exact normal whenever the
+    vertex and its neighbours lie on a common sphere, so their error is second order in the
+    edge length where the others' is first order on irregular meshes; they are the normals
+    behind the curvature estimates of :func:`ddglib.principal_curvatures`, whose finite
+    differences of normals need that accuracy.
+
+    References
+    ----------
+    N. Max, "Weights for computing vertex normals from facet normals", Journal of Graphics
+    Tools 4(2), 1999.
+
+    Examples
+    --------
+    A regular tetrahedron: every vertex normal points away from the centroid.
+
+    >>> V = np.array([[1, 1, 1], [1, -1, -1], [-1, 1, -1], [-1, -1, 1]], dtype=float)
+    >>> F = [[0, 1, 2], [0, 2, 3], [0, 3, 1], [1, 3, 2]]
+    >>> N = vertex_normals(V, F)
+    >>> np.allclose(N, V / np.sqrt(3))
+    True
+    """
+    V, F = as_mesh(V, F)
+    check_choice(weighting, "weighting", NORMAL_WEIGHTINGS)
+    S = _vertex_sums(V, F, lambda g: g.normal_terms(weighting), 4)
+    return np.ascontiguousarray(_unit_normals(S[:3], S[3]).T)
+
+
+def gradient(V, F) -> sp.csr_matrix:
+    """Sparse gradient of piecewise-linear functions: one constant 3-vector per face.
+
+    Parameters
+    ----------
+    V : (n, 3) float64
+        Vertex positions.
+    F : (m, 3) int64
+        Triangles; faces of zero area are rejected.
+
+    Returns
+    -------
+    G : (3m, n) scipy.sparse.csr_matrix
+        Rows ``0..m-1`` give the x components of the gradients of all faces, rows ``m..2m-1`` the y
+        components, rows ``2m..3m-1`` the z components (the layout of ``igl.grad``). For values
+        ``u`` (n,), ``(G @ u).reshape(3, m).T`` is the (m, 3) per-face gradient. Units 1/length
+        times the units of ``u``.
+
+    Notes
+    -----
+    With :math:`u = \\sum_i u_i \\lambda_i` linear on face :math:`T = (v_0, v_1, v_2)`,
+
+    .. math:: \\nabla u|_T = \\sum_{i=0}^{2} u_i \\nabla\\lambda_i,\\qquad
+              \\nabla\\lambda_i = \\frac{n_T \\times e_i}{2A_T},
+
+    where :math:`e_i = v_{i+2} - v_{i+1}` is the edge opposite corner i (counter-clockwise):
+    :math:`\\nabla\\lambda_i` is perpendicular to that edge, points toward vertex i and has length
+    1/height. The gradient lies in the face plane, and :math:`G \\mathbf{1} = 0`. The cotan
+    Laplacian is :math:`L = -G^\\top \\operatorname{diag}(A, A, A) G`.
+
+    Examples
+    --------
+    >>> V = [[0, 0, 0], [1, 0, 0], [0, 1, 0]]
+    >>> G = gradient(V, [[0, 1, 2]])
+    >>> G.toarray()
+    array([[-1.,  1.,  0.],
+           [-1.,  0.,  1.],
+           [ 0.,  0.,  0.]])
+    >>> G @ np.array([0.0, 2.0, 3.0])   # u = 2x + 3y
+    array([2., 3., 0.])
+    """
+    g = _geometry(V, F)
+    n, m = g.n, g.m
+    N = g.normals
+    rows, cols, vals = [], [], []
+    for i, e in enumerate(g.edges):  # corner i: ∇λ_i = n × e_i / 2A
+        grad = _cross(N, e) / g.dbl
+        rows.append(np.arange(3 * m))
+        cols.append(np.tile(g.FT[i], 3))
+        vals.append(grad.ravel())
+    G = sp.csr_matrix(
+        (np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=(3 * m, n)
+    )
+    G.sort_indices()
+    return G
+
+
+def uniform_laplacian(F, n, normalized: bool = False) -> sp.csr_matrix:
+    """Graph (umbrella) Laplacian of the mesh's edge graph: ``A − D``, or Taubin's ``D⁻¹A − I``.
+
+    Parameters
+    ----------
+    F : (m, 3) int64
+        Triangles.
+    n : int
+        Number of vertices (``len(V)``); vertices no face uses get an empty row and column.
+    normalized : bool, default False
+        ``False``: the symmetric matrix ``A − D`` (A the 0/1 adjacency matrix of the edges, D the
+        diagonal of vertex degrees). ``True``: Taubin's random-walk form ``D⁻¹A − I``, whose row i
+        averages the neighbours of i and subtracts the value at i; it is not symmetric.
+
+    Returns
+    -------
+    L : (n, n) scipy.sparse.csr_matrix
+        ``L @ ones = 0`` in both forms. ``A − D`` is symmetric negative semi-definite, with
+        off-diagonal entries 1 on edges; ``D⁻¹A − I`` has eigenvalues in ``[-2, 0]``. Rows of
+        vertices no face uses are zero in both forms (their degree is 0).
+
+    Notes
+    -----
+    .. math:: (L_{\\text{norm}} f)_i = \\frac{1}{|N(i)|} \\sum_{j \\in N(i)} f_j - f_i
+
+    Purely combinatorial: it ignores edge lengths and angles, so unlike :func:`cotan_laplacian`
+    it does not converge to the Laplace-Beltrami operator on irregular meshes. Dimensionless.
+
+    References
+    ----------
+    G. Taubin, "A signal processing approach to fair surface design", SIGGRAPH 1995.
+
+    Examples
+    --------
+    >>> uniform_laplacian([[0, 1, 2]], 3).toarray()
+    array([[-2.,  1.,  1.],
+           [ 1., -2.,  1.],
+           [ 1.,  1., -2.]])
+    >>> uniform_laplacian([[0, 1, 2]], 3, normalized=True).toarray()
+    array([[-1. ,  0.5,  0.5],
+           [ 0.5, -1. ,  0.5],
+           [ 0.5,  0.5, -1. ]])
+    """
+    n = as_positive_int(n, "n")
+    F = as_faces(F, n, "F")
+    if not isinstance(normalized, (bool, np.bool_)):
+        raise DDGInputError(f"normalized should be True or False, got {normalized!r}")
+    E = edges(F)
+    rows = np.concatenate([E[:, 0], E[:, 1]])
+    cols = np.concatenate([E[:, 1], E[:, 0]])
+    A = sp.coo_matrix((np.ones(rows.size), (rows, cols)), shape=(n, n)).tocsr()
+    deg = np.bincount(rows, minlength=n).astype(np.float64)
+    if normalized:
+        inv = np.divide(1.0, deg, out=np.zeros(n), where=deg > 0)
+        L = sp.diags(inv, format="csr") @ A - sp.diags((deg > 0).astype(np.float64), format="csr")
+    else:
+        L = A - sp.diags(deg, format="csr")
+    L = L.tocsr()
+    L.sort_indices()
+    return L
+
+
+def cotan_laplacian(V, F) -> sp.csr_matrix:
+    """The cotangent Laplacian: the integrated, symmetric, negative semi-definite stiffness matrix.
+
+    Parameters
+    ----------
+    V : (n, 3) float64
+        Vertex positions.
+    F : (m, 3) int64
+        Triangles; faces of zero area are rejected.
+
+    Returns
+    -------
+    L : (n, n) scipy.sparse.csr_matrix
+        Off-diagonal :math:`L_{ij} = \\tfrac12(\\cot\\alpha_{ij} + \\cot\\beta_{ij})` for every edge
+        ij, with :math:`\\alpha_{ij}, \\beta_{ij}` the angles opposite the edge (only one of them
+        on a boundary edge); diagonal :math:`L_{ii} = -\\sum_{j \\ne i} L_{ij}`, so
+        ``L @ ones = 0``. Equal to ``igl.cotmatrix``.
+
+    Notes
+    -----
+    .. math:: (L u)_i = \\tfrac12 \\sum_{j \\in N(i)}
+              (\\cot\\alpha_{ij} + \\cot\\beta_{ij})(u_j - u_i)
+              \\approx \\int_{\\text{cell } i} \\Delta u \\, dA
+
+    *Integrated*: divide by the cell areas (:func:`mass_matrix`) for the pointwise
+    Laplace-Beltrami operator :math:`M^{-1}L`. Dimensionless (invariant under scaling of V), and
+    :math:`-u^\\top L u = \\int \\lVert\\nabla u\\rVert^2 dA \\ge 0` for the piecewise-linear
+    interpolant, hence negative semi-definite. At the boundary it encodes natural (zero Neumann)
+    conditions. Applied to the positions, :math:`L V = -2\\nabla_V \\text{Area}` (the cotan formula
+    is the area gradient), and :math:`M^{-1} L V \\approx -2 H n`. Off-diagonal weights are
+    negative across edges whose opposite angles sum to more than π (non-Delaunay edges).
+
+    References
+    ----------
+    U. Pinkall and K. Polthier, "Computing discrete minimal surfaces and their conjugates",
+    Experimental Mathematics 2(1), 1993. M. Meyer, M. Desbrun, P. Schröder and A. H. Barr,
+    "Discrete differential-geometry operators for triangulated 2-manifolds", VisMath 2002.
+
+    Examples
+    --------
+    One right isosceles triangle: the legs get weight ½ cot 45° = ½, the hypotenuse ½ cot 90° = 0.
+
+    >>> V = [[0, 0, 0], [1, 0, 0], [0, 1, 0]]
+    >>> np.round(cotan_laplacian(V, [[0, 1, 2]]).toarray(), 6)
+    array([[-1. ,  0.5,  0.5],
+           [ 0.5, -0.5,  0. ],
+           [ 0.5,  0. , -0.5]])
+    """
+    return _geometry(V, F).cotan_laplacian()
+
+
+def mass_matrix(V, F, kind: str = "mixed") -> sp.csr_matrix:
+    """Diagonal (lumped) mass matrix: the area of each vertex's cell.
+
+    Parameters
+    ----------
+    V : (n, 3) float64
+        Vertex positions.
+    F : (m, 3) int64
+        Triangles; faces of zero area are rejected.
+    kind : {"mixed", "barycentric", "voronoi"}
+        How each face's area is shared among its three corners:
+
+        ``"barycentric"``
+            :math:`A_T/3` to each corner (cells bounded by edge midpoints and face centroids).
+        ``"voronoi"``
+            pure circumcentric (Voronoi) cells,
+            :math:`\\tfrac18(\\lVert e_{ij}\\rVert^2\\cot\\theta_k
+            + \\lVert e_{ik}\\rVert^2\\cot\\theta_j)` at corner i of face ijk. In an obtuse
+            triangle the circumcentre lies outside, and the corners next to the obtuse angle
+            can receive a *negative* share; a vertex's total can then be small or even negative
+            on bad meshes.
+        ``"mixed"`` (default)
+            Meyer et al.: the Voronoi share in non-obtuse triangles; in an obtuse triangle
+            :math:`A_T/2` to the obtuse corner and :math:`A_T/4` to each other corner. Always
+            positive. Equal to ``igl.massmatrix(V, F, igl.MASSMATRIX_TYPE_VORONOI)``.
+
+    Returns
+    -------
+    M : (n, n) scipy.sparse.csr_matrix
+        Diagonal, units of length². In every kind each face's shares sum to its area, so
+        ``M.sum()`` is the surface area. Vertices no face uses get 0, so ``M`` is singular
+        there (see :func:`ddglib.remove_unreferenced`).
+
+    Notes
+    -----
+    Lumped masses turn integrated quantities into pointwise ones: ``M⁻¹ L`` is the pointwise
+    Laplace-Beltrami operator, defect / cell area the pointwise Gaussian curvature.
+
+    References
+    ----------
+    M. Meyer, M. Desbrun, P. Schröder and A. H. Barr, "Discrete differential-geometry operators
+    for triangulated 2-manifolds", VisMath 2002 (Section 3.3 and Figure 4: the mixed area).
+
+    Examples
+    --------
+    A right triangle: the mixed cell of the right-angle corner is half the area.
+
+    >>> V = [[0, 0, 0], [1, 0, 0], [0, 1, 0]]
+    >>> mass_matrix(V, [[0, 1, 2]]).diagonal()
+    array([0.25 , 0.125, 0.125])
+    >>> np.round(mass_matrix(V, [[0, 1, 2]], kind="barycentric").diagonal(), 6)
+    array([0.166667, 0.166667, 0.166667])
+    """
+    check_choice(kind, "kind", MASS_KINDS)
+    V, F = as_mesh(V, F)
+    masses = _vertex_sums(V, F, lambda g: [g.corner_areas(kind)], 1, kind != "barycentric")[0]
+    return sp.diags(masses, format="csr")
+
+
+def dirichlet_energy(V, F, u) -> float | np.ndarray:
+    """Dirichlet energy of a piecewise-linear function: ½ ∫ |∇u|² dA.
+
+    Parameters
+    ----------
+    V : (n, 3) float64
+        Vertex positions.
+    F : (m, 3) int64
+        Triangles; faces of zero area are rejected.
+    u : (n,) or (n, k) float64
+        Values at the vertices (k functions at once for a 2-D array).
+
+    Returns
+    -------
+    energy : float, or (k,) float64 for 2-D ``u``
+        :math:`E(u) = \\tfrac12 \\sum_T A_T \\lVert \\nabla u|_T \\rVert^2
+        = -\\tfrac12 u^\\top L u \\ge 0`.
+        Units of ``u``² (invariant under scaling of V: the surface is two-dimensional).
+
+    Notes
+    -----
+    Harmonic functions (``L u = 0`` at free vertices) minimise it for fixed boundary values; it
+    is 0 exactly for constants on a connected mesh.
+
+    Examples
+    --------
+    ``u = x`` on the unit right triangle has gradient (1, 0, 0) and area ½:
+
+    >>> V = [[0, 0, 0], [1, 0, 0], [0, 1, 0]]
+    >>> float(dirichlet_energy(V, [[0, 1, 2]], [0.0, 1.0, 0.0]))
+    0.25
+    """
+    g = _geometry(V, F)
+    u = as_vertex_values(u, g.n, "u")
+    Lu = g.cotan_laplacian() @ u
+    energy = -0.5 * np.sum(u * Lu, axis=0)
+    return float(energy) if u.ndim == 1 else energy
