@@ -32,6 +32,7 @@ from __future__ import annotations
 
 import contextlib
 import copy
+import dataclasses
 import importlib
 import importlib.util
 import inspect
@@ -761,13 +762,14 @@ def compare(
 ):
     """Run ``ddglib.<name>`` and the student's ``name`` on the same input and compare the results.
 
-    The check follows the reference's type: sparse matrix, array, integer, float, or a (named)
-    tuple compared field by field (``fields`` names the entries of a plain tuple, e.g.
-    ``("E", "F", "G")``). ``sign`` may be a dict from field name to sign mode for tuples (e.g.
+    The check follows the reference's type: sparse matrix, array, integer, float, a dataclass or
+    a (named) tuple compared field by field (``fields`` names the entries of a plain tuple, e.g.
+    ``("E", "F", "G")``). ``sign`` may be a dict from field name to sign mode (e.g.
     ``{"d1": "rows"}``). ``mesh``, ``rtol``, ``atol``, ``sign``, ``item``, ``time_limit`` and
-    ``fields`` are this helper's own keywords; the others go to both functions. Returns None, so that a test cell ending with it shows no
-    value (nbgrader reads a number shown by a test cell as partial credit); use :func:`call` for
-    the student's result.
+    ``fields`` are this helper's own keywords; the others go to both functions.
+
+    Returns None, so that a test cell ending with it shows no value (nbgrader reads a number
+    shown by a test cell as partial credit); use :func:`call` for the student's result.
     """
     import ddglib
 
@@ -775,7 +777,14 @@ def compare(
     expected = reference(*copy.deepcopy(args), **copy.deepcopy(kwargs))
     got = _call(_caller_globals(1), name, args, kwargs, mesh, time_limit)
     _compare_value(
-        got, expected, what=name, mesh=mesh, rtol=rtol, atol=atol, sign=sign, item=item,
+        got,
+        expected,
+        what=name,
+        mesh=mesh,
+        rtol=rtol,
+        atol=atol,
+        sign=sign,
+        item=item,
         fields=fields,
     )
 
@@ -783,6 +792,28 @@ def compare(
 def _compare_value(got, expected, *, what, mesh, rtol, atol, sign, item, fields=None):
     if sp.issparse(expected):
         check_sparse(got, expected, what=what, mesh=mesh, rtol=rtol, atol=atol)
+    elif dataclasses.is_dataclass(expected) and not isinstance(expected, type):
+        names = [f.name for f in dataclasses.fields(expected)]
+        missing = [n for n in names if not hasattr(got, n)]
+        if missing:
+            _fail(
+                what,
+                mesh,
+                f"expected a {type(expected).__name__} with fields {', '.join(names)}; got "
+                f"{_type_name(got)}, which has no {', '.join(missing)}.",
+            )
+        for n in names:
+            s = sign.get(n) if isinstance(sign, dict) else sign
+            _compare_value(
+                getattr(got, n),
+                getattr(expected, n),
+                what=f"{what} ({n})",
+                mesh=mesh,
+                rtol=rtol,
+                atol=atol,
+                sign=s,
+                item=item,
+            )
     elif isinstance(expected, tuple):
         fields = (
             getattr(expected, "_fields", None) or fields or [str(i) for i in range(len(expected))]

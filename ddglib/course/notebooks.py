@@ -126,8 +126,8 @@ def _regions(source: str, begin: str, end: str) -> list[list[str]]:
 def secret_lines(nb, min_chars: int = MIN_SECRET_CHARS) -> dict[str, set[str]]:
     """Lines students must not see, by kind: ``solution``, ``hidden test``, ``model answer``.
 
-    A line also present in a non-secret part of the notebook (shown to students on purpose)
-    is left out, as are lines shorter than ``min_chars`` after stripping.
+    A line that also occurs in a non-secret part of the notebook (shown to students on purpose,
+    possibly inside a longer line) is left out, as are lines shorter than ``min_chars``.
     """
     secret: dict[str, set[str]] = {"solution": set(), "hidden test": set(), "model answer": set()}
     public: set[str] = set()
@@ -143,12 +143,12 @@ def secret_lines(nb, min_chars: int = MIN_SECRET_CHARS) -> dict[str, set[str]]:
         secret["hidden test"].update(hid)
         inside = set(sol) | set(hid)
         public.update(ln for ln in src.split("\n") if ln not in inside)
-    public_stripped = {ln.strip() for ln in public}
+    public_text = "\n".join(ln.strip() for ln in public)
     return {
         kind: {
             s
             for s in (ln.strip() for ln in lines)
-            if len(s) >= min_chars and s not in public_stripped
+            if len(s) >= min_chars and s not in public_text
         }
         for kind, lines in secret.items()
     }
