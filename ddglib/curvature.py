@@ -107,7 +107,8 @@ def _require_cells(area: np.ndarray) -> np.ndarray:
 
 def _signed_mean_curvature(s: dict[str, np.ndarray]) -> np.ndarray:
     Hn = -0.5 * s["LV"] / _require_cells(s["area"])
-    sign = np.where(_dot(Hn, s["normal"][:3]) < 0, -1.0, 1.0)
+    N = _unit_normals(s["normal"][:3], s["normal"][3])
+    sign = np.where(_dot(Hn, N) < 0, -1.0, 1.0)
     return sign * np.sqrt(_dot(Hn, Hn))
 
 
@@ -143,7 +144,7 @@ def _from_tangent_form(a, b, c, p, q, taubin: bool = False) -> PrincipalCurvatur
     phi = 0.5 * np.arctan2(2.0 * b, a - c)
     cs, sn = np.cos(phi), np.sin(phi)
     d2 = cs * p + sn * q
-    d1 = cs * q - sn * p
+    d1 = sn * p - cs * q  # (d1, d2, n) right-handed
     return PrincipalCurvatures(lo, hi, np.ascontiguousarray(d1.T), np.ascontiguousarray(d2.T))
 
 
@@ -510,8 +511,9 @@ def principal_curvatures(V, F, method: str = "formula") -> PrincipalCurvatures:
     PrincipalCurvatures
         Named tuple ``(k1, k2, d1, d2)``: ``k1 ≤ k2`` (n,) float64, units 1/length, and unit
         tangent directions ``d1``, ``d2`` (n, 3) float64, orthogonal to each other and to the
-        vertex normal (``None`` for ``"formula"``). Each direction is defined up to sign, and
-        is arbitrary where ``k1 == k2`` (an umbilic point, e.g. everywhere on a sphere).
+        vertex normal n, with ``(d1, d2, n)`` right-handed (``None`` for ``"formula"``). Each
+        direction is defined up to sign, and is arbitrary where ``k1 == k2`` (an umbilic point,
+        e.g. everywhere on a sphere).
 
     Raises
     ------
