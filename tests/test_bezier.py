@@ -89,7 +89,7 @@ def test_bernstein_by_hand():
     np.testing.assert_allclose(b[[2, 4, 5, 7, 8, 9]], 0.0, atol=0)
 
 
-@settings(max_examples=50, deadline=None)
+@settings(max_examples=50, deadline=None, database=None)
 @given(st.floats(0, 1), st.floats(0, 1))
 def test_bernstein_partition_of_unity(a, b):
     u, v = a * (1 - b), b * (1 - a) * 0.999  # inside the triangle
@@ -223,7 +223,7 @@ control_displacements = arrays(
 )
 
 
-@settings(max_examples=40, deadline=None)
+@settings(max_examples=40, deadline=None, database=None)
 @given(control_displacements)
 def test_sampled_hausdorff_never_exceeds_the_bound(D):
     # The tessellated patch has its vertices on the patch, and for x in T at parameters (u, v)
