@@ -123,6 +123,19 @@ def _regions(source: str, begin: str, end: str) -> list[list[str]]:
     return out
 
 
+def _outside_regions(source: str) -> str:
+    """A cell source without its solution and hidden-test regions (what the release shows)."""
+    out, inside = [], False
+    for line in source.split("\n"):
+        if BEGIN_SOLUTION in line or BEGIN_HIDDEN in line:
+            inside = True
+        elif END_SOLUTION in line or END_HIDDEN in line:
+            inside = False
+        elif not inside:
+            out.append(line)
+    return "\n".join(out)
+
+
 def secret_lines(nb, min_chars: int = MIN_SECRET_CHARS) -> dict[str, set[str]]:
     """Lines students must not see, by kind: ``solution``, ``hidden test``, ``model answer``.
 
@@ -141,8 +154,7 @@ def secret_lines(nb, min_chars: int = MIN_SECRET_CHARS) -> dict[str, set[str]]:
         hid = [ln for r in _regions(src, BEGIN_HIDDEN, END_HIDDEN) for ln in r]
         secret["solution"].update(sol)
         secret["hidden test"].update(hid)
-        inside = set(sol) | set(hid)
-        public.update(ln for ln in src.split("\n") if ln not in inside)
+        public.update(_outside_regions(src).split("\n"))
     public_text = "\n".join(ln.strip() for ln in public)
     return {
         kind: {
