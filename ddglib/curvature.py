@@ -123,9 +123,9 @@ def _tangent_frames(N: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     sg = np.where(nz < 0, -1.0, 1.0)
     a = -1.0 / (sg + nz)
     b = nx * ny * a
-    p = np.stack([1.0 + sg * nx * nx * a, sg * b, -sg * nx])
-    q = np.stack([b, sg + ny * ny * a, -ny])
-    return p, q
+    p = (1.0 + sg * nx * nx * a, sg * b, -sg * nx)
+    q = (b, sg + ny * ny * a, -ny)
+    return np.stack(p), np.stack(q)
 
 
 def _from_tangent_form(a, b, c, p, q, taubin: bool = False) -> PrincipalCurvatures:
@@ -216,55 +216,49 @@ def _principal_rusinkiewicz(V: np.ndarray, F: np.ndarray) -> PrincipalCurvatures
         len2 = np.sqrt(g.sqlen[2])
         eu = E[2] / len2
         ev = _cross(nf, eu)
-        # Edge coordinates (a_k, b_k) = (e_k·eu, e_k·ev) and normal differences along the edges,
-        # Δn_k = n_{k+2} − n_{k+1}, in the same frame. The edges and the differences each sum
-        # to zero around the face, which saves a third of the dot products.
+        # Edge coordinates (a_k, b_k) = (e_k·eu, e_k·ev) and the normal differences along the
+        # edges, Δn_k = n_{k+2} − n_{k+1}, in the same frame: (du_k, dv_k). The edges and the
+        # differences each sum to zero around the face, which saves a third of the products.
         a1, b1 = _dot(E[1], eu), _dot(E[1], ev)
         a2 = len2
         a0, b0 = -(a1 + a2), -b1
         dn1 = Nc[0] - Nc[2]
         dn2 = Nc[1] - Nc[0]
-        pu1, pv1 = _dot(dn1, eu), _dot(dn1, ev)
-        pu2, pv2 = _dot(dn2, eu), _dot(dn2, ev)
-        pu0, pv0 = -(pu1 + pu2), -(pv1 + pv2)
+        du1, dv1 = _dot(dn1, eu), _dot(dn1, ev)
+        du2, dv2 = _dot(dn2, eu), _dot(dn2, ev)
+        du0, dv0 = -(du1 + du2), -(dv1 + dv2)
         # Least squares for II = [[e, f], [f, g]] with II (a_k, b_k) = (pu_k, pv_k), k = 0, 1, 2:
         # normal equations [[saa, sab, 0], [sab, saa + sbb, sab], [0, sab, sbb]] x = r, solved
         # with the adjugate; det = (saa + sbb)(saa sbb − sab²) > 0 for a non-degenerate face.
         saa = a0 * a0 + a1 * a1 + a2 * a2
         sab = a0 * b0 + a1 * b1
         sbb = b0 * b0 + b1 * b1
-        r0 = a0 * pu0 + a1 * pu1 + a2 * pu2
-        r1 = b0 * pu0 + b1 * pu1 + a0 * pv0 + a1 * pv1 + a2 * pv2
-        r2 = b0 * pv0 + b1 * pv1
+        r0 = a0 * du0 + a1 * du1 + a2 * du2
+        r1 = b0 * du0 + b1 * du1 + a0 * dv0 + a1 * dv1 + a2 * dv2
+        r2 = b0 * dv0 + b1 * dv1
         s = saa + sbb
         det = s * (saa * sbb - sab * sab)
         fe = ((s * sbb - sab * sab) * r0 - sab * sbb * r1 + sab * sab * r2) / det
         ff = (-sab * sbb * r0 + saa * sbb * r1 - saa * sab * r2) / det
         fg = (sab * sab * r0 - saa * sab * r1 + (saa * s - sab * sab) * r2) / det
 
-        # At each corner, rotate the vertex frame (p, q) into the face plane by the smallest
-        # rotation taking n_v to n_f, x ↦ x − (x·n_f) / (1 + n_f·n_v) (n_f + n_v) for x ⊥ n_v
-        # (the same as rotating the face frame onto the vertex's tangent plane); the coordinates
-        # (u, v) of the rotated p, q in (eu, ev) carry the face's form into the vertex frame.
-        # The corners' mixed (Voronoi) areas weigh the average over the faces of a vertex.
+        # At each corner, rotate the face frame onto the vertex's tangent plane by the smallest
+        # rotation taking n_f to n_v: eu ↦ eu' = eu − (eu·n_v) / (1 + n_f·n_v) (n_f + n_v), and
+        # ev ↦ ev' = n_v × eu'. In the vertex frame (p, q), eu' = (u1, u2) and ev' = (−u2, u1),
+        # so the form [[e, f], [f, g]] becomes R [[e, f], [f, g]] Rᵀ with R = [[u1, −u2],
+        # [u2, u1]]. The corners' mixed (Voronoi) areas weigh the average over the faces.
         w = corner_w[:, g.start : g.start + g.m]
         for i in range(3):
             nv = Nc[i]
-            pv, qv = _tangent_frames(nv)  # the frame of the vertex, recomputed at the corner
-            inv = 1.0 / np.maximum(1.0 + _dot(nf, nv), 1e-12)  # n_f = −n_v only if folded
-            kp, kq = _dot(pv, nf) * inv, _dot(qv, nf) * inv
-            nu_, nv_ = _dot(nv, eu), _dot(nv, ev)
-            u1 = _dot(pv, eu) - kp * nu_
-            v1 = _dot(pv, ev) - kp * nv_
-            u2 = _dot(qv, eu) - kq * nu_
-            v2 = _dot(qv, ev) - kq * nv_
-            forms = (
-                fe * u1 * u1 + 2.0 * ff * u1 * v1 + fg * v1 * v1,
-                fe * u1 * u2 + ff * (u1 * v2 + u2 * v1) + fg * v1 * v2,
-                fe * u2 * u2 + 2.0 * ff * u2 * v2 + fg * v2 * v2,
-            )
-            for k in range(3):
-                T.values[k][i, g.start : g.start + g.m] = w[i] * forms[k]
+            p, q = _tangent_frames(nv)  # the frame of the vertex, recomputed at the corner
+            k = _dot(nv, eu) / np.maximum(1.0 + _dot(nf, nv), 1e-12)  # n_f = −n_v only if folded
+            u1 = _dot(p, eu) - k * _dot(p, nf)
+            u2 = _dot(q, eu) - k * _dot(q, nf)
+            u11, u12, u22 = u1 * u1, u1 * u2, u2 * u2
+            wi = w[i]
+            T.values[0][i, g.start : g.start + g.m] = wi * (fe * u11 - 2.0 * ff * u12 + fg * u22)
+            T.values[1][i, g.start : g.start + g.m] = wi * ((fe - fg) * u12 + ff * (u11 - u22))
+            T.values[2][i, g.start : g.start + g.m] = wi * (fe * u22 + 2.0 * ff * u12 + fg * u11)
     T = T.sums() / weight_sum
     return _from_tangent_form(T[0], T[1], T[2], *_tangent_frames(N))
 
