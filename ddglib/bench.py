@@ -178,8 +178,9 @@ def _short(count: int) -> str:
 class Operation:
     """One benchmarked task.
 
-    ``setup(mesh)`` returns ``(ddglib_call, libigl_call)``, two argument-free functions; the work
-    ``setup`` does is not timed. ``compare(a, b)`` gives the agreement of their results.
+    ``setup(mesh)`` returns ``(ddglib_call, libigl_call)``, two argument-free functions, and
+    optionally a ``compare`` for this mesh; the work ``setup`` does is not timed.
+    ``compare(a, b)`` gives the agreement of their results.
     ``same`` says whether both compute the same quantity (else the agreement is informative).
     ``igl_key`` names the libigl call, so operations sharing it time it once per mesh. An
     operation with ``needs_disk`` runs on the topological disks only; the others run on every
@@ -201,16 +202,20 @@ class Operation:
         return mesh.is_disk if self.needs_disk else mesh.kind != "disk"
 
 
-def _rel(a, b) -> float:
-    """``max |a - b| / max(|a|, |b|)`` for arrays or sparse matrices."""
+def _rel(a, b, floor: float = 0.0) -> float:
+    """``max |a - b| / max(|a|, |b|, floor)`` for arrays or sparse matrices.
+
+    ``floor`` is a natural scale of the quantity (e.g. 1 / mesh size for a curvature), for
+    results that may all be zero up to rounding.
+    """
     import scipy.sparse as sp
 
     if sp.issparse(a) or sp.issparse(b):
         a, b = sp.csr_matrix(a), sp.csr_matrix(b)
         d = abs(a - b).max() if (a - b).nnz else 0.0
-        return float(d / max(abs(a).max(), abs(b).max(), np.finfo(float).tiny))
+        return float(d / max(abs(a).max(), abs(b).max(), floor, np.finfo(float).tiny))
     a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
-    scale = max(np.max(np.abs(a)), np.max(np.abs(b)), np.finfo(float).tiny)
+    scale = max(np.max(np.abs(a)), np.max(np.abs(b)), floor, np.finfo(float).tiny)
     return float(np.max(np.abs(a - b)) / scale)
 
 
@@ -294,7 +299,12 @@ def _igl_mean_curvature(V, F):
 def _setup_mean(m: Mesh):
     import ddglib
 
-    return (lambda: ddglib.mean_curvature(m.V, m.F)), (lambda: _igl_mean_curvature(m.V, m.F))
+    # At boundary vertices the formula measures the boundary curve, not H (see
+    # ddglib.mean_curvature_normal), and its sign there is a rounding accident: compare inside.
+    inside = ~ddglib.boundary_vertex_mask(m.F, m.V.shape[0])
+    return (lambda: ddglib.mean_curvature(m.V, m.F)), (lambda: _igl_mean_curvature(m.V, m.F)), (
+        lambda a, b: _rel(a[inside], b[inside], floor=1.0 / _size(m.V))
+    )
 
 
 def _igl_principal(V, F):
@@ -349,6 +359,11 @@ def _setup_lscm(m: Mesh):
     return (lambda: ddglib.lscm(m.V, m.F, pins, pinned_uv)), theirs
 
 
+def _size(V: np.ndarray) -> float:
+    """Length of the bounding-box diagonal."""
+    return float(np.linalg.norm(V.max(axis=0) - V.min(axis=0)))
+
+
 def _perturbed(V: np.ndarray, F: np.ndarray) -> np.ndarray:
     """A copy moved along the vertex normals by a smooth bump field of up to 1% of its size."""
     from .operators import vertex_normals
@@ -369,7 +384,7 @@ def _setup_hausdorff(m: Mesh):
     # what igl.hausdorff computes.
     return (lambda: ddglib.hausdorff_distance(m.V, m.F, W, m.F, samples=1)), (
         lambda: igl.hausdorff(m.V, m.F, W, m.F)
-    )
+    ), (lambda a, b: _rel(a, b, floor=1e-3 * _size(m.V)))
 
 
 OPERATIONS: dict[str, Operation] = {
@@ -388,7 +403,7 @@ OPERATIONS: dict[str, Operation] = {
                   same=False, igl_key="principal_curvature"),
         Operation("harmonic_map", _setup_harmonic, _rel_up_to_rotation, needs_disk=True),
         Operation("lscm", _setup_lscm, _rel, needs_disk=True),
-        Operation("hausdorff", _setup_hausdorff, _rel, max_faces=400_000),
+        Operation("hausdorff", _setup_hausdorff, _rel, max_faces=100_000),
     ]
 }
 
@@ -535,7 +550,7 @@ def run(
     :data:`OPERATIONS` (default all); ``real_paths``: mesh files (default: the real meshes that
     ship beside the kit, where present; ``[]`` for none); ``disk_vertices``: size of the disk
     for the parametrizations (0 for none); ``hausdorff_max_faces``: largest mesh the (slow)
-    Hausdorff distance is run on (default 400k faces). ``log`` is called with progress lines.
+    Hausdorff distance is run on (default 100k faces). ``log`` is called with progress lines.
     """
     names = list(OPERATIONS) if operations is None else list(operations)
     unknown = [n for n in names if n not in OPERATIONS]
@@ -553,7 +568,8 @@ def run(
             op = OPERATIONS[name]
             if not op.runs_on(mesh, hausdorff_max_faces if name == "hausdorff" else None):
                 continue
-            ours, theirs = op.setup(mesh)
+            ours, theirs, *compare = op.setup(mesh)
+            compare = compare[0] if compare else op.compare
             t_ours = _Timer(ours)
             shared = op.igl_key and op.igl_key in igl_cache
             t_igl = igl_cache[op.igl_key] if shared else _Timer(theirs)
@@ -571,7 +587,7 @@ def run(
                 us_per_face=1e6 * t_ours.best / mesh.faces,
                 ddglib_peak=t_ours.peak,
                 libigl_peak=t_igl.peak,
-                agreement=op.compare(t_ours.result, t_igl.result),
+                agreement=compare(t_ours.result, t_igl.result),
                 same_quantity=op.same,
                 ddglib_calls=len(t_ours.samples),
                 libigl_calls=len(t_igl.samples),
@@ -755,7 +771,8 @@ def _parser() -> argparse.ArgumentParser:
                    help="real mesh files (default: the meshes shipped beside the kit, if present;"
                    " give no path for none)")
     p.add_argument("--hausdorff-max-faces", type=_face_count, default=None, metavar="FACES",
-                   help="largest mesh for the Hausdorff distance (default 400k)")
+                   help="largest mesh for the Hausdorff distance (default 100k: libigl's "
+                   "takes a minute at 1.3M)")
     p.add_argument("--no-memory", action="store_true", help="skip the peak-memory measurement")
     p.add_argument("--no-accuracy", action="store_true",
                    help="skip the principal-curvature accuracy table")
@@ -773,10 +790,11 @@ def main(argv=None) -> int:
     disk_vertices = args.disk_vertices
     if disk_vertices is None:
         disk_vertices = 20_000 if args.quick else 100_000
-    import igl
+    from importlib.metadata import version
+
     import scipy
 
-    print(f"# ddglib vs libigl {getattr(igl, '__version__', '?')}: numpy {np.__version__}, "
+    print(f"# ddglib vs libigl {version('libigl')}: numpy {np.__version__}, "
           f"scipy {scipy.__version__}, {os.cpu_count()} cores, repeats {repeats}, "
           f"budget {args.budget:g} s", flush=True)
     t0 = time.perf_counter()
