@@ -1,0 +1,1095 @@
+"""The integrity regrade: every test cell checked again, outside the student's process.
+
+nbgrader runs the tests in the student's kernel, where the student's code can change what the
+tests see (``builtins.abs``, ``numpy``, ``ddglib.grading`` itself) or call the reference it was
+meant to reimplement. The regrade runs each submission a second time, split in two:
+
+* a **worker** (:mod:`ddglib.course._regrade_worker`), a fresh Python process in the sandbox,
+  executes the student's code: the solution cells, the cells the student added or changed, and
+  the import lines of the instructor's other cells (never the test cells). Its ``ddglib`` is a
+  copy in which the functions the assignment asks students to write have no body (calling one
+  raises), and libigl is absent when one of its functions computes the same thing;
+* the **trusted** grading process replays the instructor's test cells, taken from the source
+  notebook (hidden tests included), with ``ddglib.grading`` routed to the worker: every
+  ``G.call(...)`` / ``G.compare(...)`` sends the inputs to the worker, which calls the student's
+  function and sends back plain data only (numbers, strings, numpy arrays, sparse matrices as
+  arrays, tuples and lists of those; anything else is rejected); ``G.compare`` computes the
+  reference with the real ddglib here, and every check runs here, on data no student code can
+  touch.
+
+A test cell scores its points when its replay raises nothing. The hidden inputs, tolerances and
+points are the instructor's test cells themselves, so the regrade needs no second copy of them;
+what a notebook cannot say goes in an optional ``regrade.toml`` next to the solution notebook
+(see :func:`load_plan`). Objects that tests build with ddglib (a parametric surface, a mesh) reach
+the worker as a *recipe* (the ddglib call that made them) and are rebuilt there.
+
+A worker that dies or hangs costs only the call (or cell) it was running: it is restarted, the
+cell that killed it is skipped from then on, and the replay goes on.
+"""
+
+from __future__ import annotations
+
+import ast
+import builtins
+import compileall
+import contextlib
+import copy
+import importlib
+import os
+import select
+import shutil
+import signal
+import subprocess
+import sys
+import time
+import tomllib
+import types
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+from . import _regrade_worker as wire
+from . import notebooks as nbs
+from . import sandbox as sb
+from .kernel import describe_exit
+from .preprocessors import strip_hidden_tests
+
+__all__ = [
+    "SPEC_NAME",
+    "TestCell",
+    "NotebookPlan",
+    "AssignmentPlan",
+    "load_plan",
+    "WorkerFiles",
+    "prepare_worker_files",
+    "student_cells",
+    "RegradeCell",
+    "RegradeResult",
+    "regrade",
+    "Unavailable",
+]
+
+#: Optional per-assignment settings, next to the solution notebook (not released).
+SPEC_NAME = "regrade.toml"
+MAX_RESTARTS = 6
+_WORKER_PATH = "/opt/ddg-regrade/worker.py"
+
+
+class Unavailable(Exception):
+    """This test cell cannot be replayed outside the notebook (a setup problem, not the
+    student's): its nbgrader score stands."""
+
+
+class _WorkerGone(Exception):
+    pass
+
+
+# ---------------------------------------------------------------------------------------------
+# the plan: what to run and what to check, read from the source notebooks
+# ---------------------------------------------------------------------------------------------
+
+
+@dataclass
+class TestCell:
+    notebook: str
+    grade_id: str
+    points: float
+    source: str  # with the hidden tests
+    released: str  # as the students received it
+
+
+@dataclass
+class NotebookPlan:
+    name: str
+    solution_ids: list[str]
+    graded_functions: list[str]
+    tests: list[TestCell]
+    setup: str  # the import statements of the instructor's ungraded code cells
+    instructor_cells: list[str]  # sources of the ungraded code cells, as released
+    instructor_names: list[str]  # names those cells assign (other than imports)
+
+
+@dataclass
+class AssignmentPlan:
+    assignment: str
+    notebooks: dict[str, NotebookPlan]
+    blocked: list[str]
+    hide: list[str]
+    skip: dict[str, str] = field(default_factory=dict)
+    call_time_limit: float | None = None
+    cell_time_limit: float = 30.0
+    spec: dict = field(default_factory=dict)
+
+    @property
+    def test_cells(self) -> list[TestCell]:
+        return [t for nb in self.notebooks.values() for t in nb.tests]
+
+
+def _imports_only(source: str) -> str:
+    """The top-level import statements of a cell (IPython magics and shell lines dropped)."""
+    try:
+        tree = ast.parse(_python_only(source))
+    except SyntaxError:
+        return ""
+    keep = [n for n in tree.body if isinstance(n, (ast.Import, ast.ImportFrom))]
+    return "\n".join(ast.unparse(n) for n in keep)
+
+
+def _python_only(source: str) -> str:
+    return "\n".join("" if ln.lstrip().startswith(("%", "!")) else ln for ln in source.split("\n"))
+
+
+def _assigned_names(source: str) -> set[str]:
+    try:
+        tree = ast.parse(_python_only(source))
+    except SyntaxError:
+        return set()
+    out = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Name) and isinstance(node.ctx, ast.Store):
+            out.add(node.id)
+        elif isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef)):
+            out.add(node.name)
+    return out
+
+
+def _forbid_literals(source: str) -> set[str]:
+    """Names given to ``G.forbid("...")`` in a test cell."""
+    try:
+        tree = ast.parse(source)
+    except SyntaxError:
+        return set()
+    out = set()
+    for node in ast.walk(tree):
+        if (
+            isinstance(node, ast.Call)
+            and isinstance(node.func, ast.Attribute)
+            and node.func.attr == "forbid"
+        ):
+            for a in node.args:
+                if isinstance(a, ast.Constant) and isinstance(a.value, str):
+                    out.add(a.value)
+    return out
+
+
+def _defined_functions(source: str) -> list[str]:
+    try:
+        tree = ast.parse(source)
+    except SyntaxError:
+        return []
+    return [n.name for n in tree.body if isinstance(n, (ast.FunctionDef, ast.AsyncFunctionDef))]
+
+
+def _source(cell) -> str:
+    s = cell.get("source", "")
+    return s if isinstance(s, str) else "".join(s)
+
+
+def load_plan(
+    source_dir: Path,
+    assignment: str,
+    *,
+    cell_time_limit: float = 30.0,
+) -> AssignmentPlan:
+    """Read the regrade's plan from ``source_dir`` (``solutions/<assignment>``).
+
+    ``regrade.toml`` (optional) may hold ``block`` (more ``"ddglib.module.name"`` functions the
+    worker must not have, e.g. private helpers that compute the same thing), ``skip`` (a table
+    ``grade_id = "reason"`` of test cells that cannot be replayed; their nbgrader score stands)
+    and ``call_time_limit`` (seconds per call, default ``ddglib.grading.DEFAULT_TIME_LIMIT``).
+    """
+    import ddglib
+    from ddglib import grading
+
+    source_dir = Path(source_dir)
+    spec_path = source_dir / SPEC_NAME
+    spec = tomllib.loads(spec_path.read_text(encoding="utf-8")) if spec_path.exists() else {}
+    notebooks: dict[str, NotebookPlan] = {}
+    blocked: set[str] = set(spec.get("block", []))
+    for path in sorted(source_dir.glob("*.ipynb")):
+        nb = nbs.read(path)
+        sol_ids, funcs, tests, setup, instr, instr_names = [], [], [], [], [], set()
+        for cell in nb.cells:
+            if cell.cell_type != "code":
+                continue
+            meta = nbs.nbgrader_meta(cell)
+            src = _source(cell)
+            if meta.get("solution"):
+                sol_ids.append(meta.get("grade_id", ""))
+                funcs += [f for f in _defined_functions(src) if f not in funcs]
+            elif meta.get("grade"):
+                released, _ = strip_hidden_tests(src)
+                tests.append(
+                    TestCell(
+                        path.stem, meta["grade_id"], float(meta.get("points", 0)), src, released
+                    )
+                )
+                blocked |= _forbid_literals(src)
+            else:
+                setup.append(_imports_only(src))
+                instr.append(src.strip())
+                instr_names |= _assigned_names(src) - _assigned_names(_imports_only(src))
+        for f in funcs:
+            if callable(getattr(ddglib, f, None)):
+                blocked.add(f"ddglib.{f}")
+        notebooks[path.stem] = NotebookPlan(
+            path.stem,
+            sol_ids,
+            funcs,
+            tests,
+            "\n".join(s for s in setup if s),
+            instr,
+            sorted(instr_names),
+        )
+    hide = set()
+    for dotted in list(blocked):
+        if dotted.startswith("ddglib."):
+            for eq in grading._EQUIVALENTS.get(dotted.split(".")[-1], ()):
+                blocked.add(eq)
+    for dotted in blocked:
+        if dotted.split(".")[0] != "ddglib":
+            hide.add(dotted.split(".")[0])
+    return AssignmentPlan(
+        assignment=assignment,
+        notebooks=notebooks,
+        blocked=sorted(b for b in blocked if b.startswith("ddglib.")),
+        hide=sorted(hide),
+        skip={str(k): str(v) for k, v in spec.get("skip", {}).items()},
+        call_time_limit=spec.get("call_time_limit"),
+        cell_time_limit=float(spec.get("cell_time_limit", cell_time_limit)),
+        spec=spec,
+    )
+
+
+# ---------------------------------------------------------------------------------------------
+# the worker's ddglib: the same package with the assignment's functions emptied
+# ---------------------------------------------------------------------------------------------
+
+
+@dataclass
+class WorkerFiles:
+    """Prepared once per grading run: the emptied ddglib copy and the worker program."""
+
+    root: str  # holds ddglib/ (the copy) and worker.py
+    blocked: list[str]
+    hide_paths: list[str]
+    notes: list[str] = field(default_factory=list)
+
+    @property
+    def ddglib_copy(self) -> Path:
+        return Path(self.root) / "ddglib"
+
+    @property
+    def worker(self) -> Path:
+        return Path(self.root) / "worker.py"
+
+
+_BLOCKED_MODULE = '''"""The assignment's blocked functions (written by ddg-course)."""
+
+FIRED = []
+
+
+class ReferenceBlocked(BaseException):
+    """The reference implementation is not available to the code being graded."""
+
+
+def blocked(name):
+    FIRED.append(name)
+    return ReferenceBlocked(
+        name + " is not available while this assignment is graded: it computes the very thing "
+        "the exercise asks you to write"
+    )
+'''
+
+
+def _resolve_blocked(dotted: str):
+    """(module name, function name) of a ``ddglib...`` dotted name, or None."""
+    import ddglib
+
+    parts = dotted.split(".")
+    if len(parts) == 2:
+        obj = getattr(ddglib, parts[1], None)
+        if obj is None or not callable(obj):
+            return None
+        return getattr(obj, "__module__", None), getattr(obj, "__name__", parts[1])
+    mod_name, name = ".".join(parts[:-1]), parts[-1]
+    try:
+        mod = importlib.import_module(mod_name)
+    except ImportError:
+        return None
+    obj = getattr(mod, name, None)
+    if obj is None or not callable(obj):
+        return None
+    return getattr(obj, "__module__", mod_name), getattr(obj, "__name__", name)
+
+
+def prepare_worker_files(plan: AssignmentPlan, dest: Path) -> WorkerFiles:
+    """Write the worker's ddglib (blocked functions emptied) and the worker program to ``dest``."""
+    real = sb._ddglib_dir()
+    dest = Path(dest)
+    if dest.exists():
+        shutil.rmtree(dest)
+    dest.mkdir(parents=True)
+    copy_dir = dest / "ddglib"
+    shutil.copytree(
+        real,
+        copy_dir,
+        ignore=shutil.ignore_patterns("__pycache__", "*.pyc", "course", ".ipynb_checkpoints"),
+    )
+    notes = []
+    by_file: dict[Path, dict[str, str]] = {}
+    for dotted in plan.blocked:
+        found = _resolve_blocked(dotted)
+        if found is None or not (found[0] or "").startswith("ddglib"):
+            notes.append(f"cannot block {dotted}: no such ddglib function")
+            continue
+        mod_name, fn_name = found
+        rel = Path(*mod_name.split(".")[1:])
+        target = copy_dir / rel.with_suffix(".py")
+        if not target.exists():
+            target = copy_dir / rel / "__init__.py"
+        by_file.setdefault(target, {})[fn_name] = dotted
+    for path, names in by_file.items():
+        tree = ast.parse(path.read_text(encoding="utf-8"))
+        done = set()
+        for node in tree.body:
+            if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)) and node.name in names:
+                call = ast.parse(
+                    "raise __import__('ddglib._blocked', fromlist=['blocked'])"
+                    f".blocked({names[node.name]!r})"
+                ).body
+                node.body = call
+                done.add(node.name)
+        for missing in sorted(set(names) - done):
+            notes.append(f"cannot block {names[missing]}: not a top-level function in {path.name}")
+        path.write_text(ast.unparse(tree) + "\n", encoding="utf-8")
+    (copy_dir / "_blocked.py").write_text(_BLOCKED_MODULE, encoding="utf-8")
+    compileall.compile_dir(str(copy_dir), quiet=2, workers=1)
+    shutil.copy2(Path(wire.__file__), dest / "worker.py")
+    hide_paths = []
+    for pkg in plan.hide:
+        spec = importlib.util.find_spec(pkg) if pkg else None
+        if spec is not None:
+            for loc in spec.submodule_search_locations or []:
+                hide_paths.append(str(Path(loc).resolve()))
+    return WorkerFiles(str(dest), list(plan.blocked), hide_paths, notes)
+
+
+# ---------------------------------------------------------------------------------------------
+# which of the submission's code runs in the worker
+# ---------------------------------------------------------------------------------------------
+
+
+def _norm(s: str) -> str:
+    return "\n".join(ln.rstrip() for ln in s.strip().split("\n"))
+
+
+def student_cells(plan_nb: NotebookPlan, submission) -> list[tuple[str, str]]:
+    """``(label, source)`` of the submission's code that the worker runs, in notebook order.
+
+    Solution cells and cells the student added or changed run whole; an instructor cell left as
+    released contributes only its import lines; test cells (found by grade_id, by nbgrader
+    metadata, or by their released text) never run.
+    """
+    tests = {t.grade_id for t in plan_nb.tests}
+    test_texts = {_norm(t.released) for t in plan_nb.tests}
+    instructor = {_norm(s) for s in plan_nb.instructor_cells}
+    out = []
+    for i, cell in enumerate(submission.cells):
+        if cell.cell_type != "code":
+            continue
+        meta = nbs.nbgrader_meta(cell)
+        src = _source(cell)
+        gid = meta.get("grade_id")
+        if gid in tests or (meta.get("grade") and not meta.get("solution")):
+            continue
+        if _norm(src) in test_texts:
+            continue
+        if not meta.get("solution") and _norm(src) in instructor:
+            imports = _imports_only(src)
+            if imports:
+                out.append((f"cell {i} (imports)", imports))
+            continue
+        label = gid if (meta.get("solution") and gid) else f"cell {i}"
+        out.append((label, src))
+    return out
+
+
+# ---------------------------------------------------------------------------------------------
+# the worker process
+# ---------------------------------------------------------------------------------------------
+
+
+class _Worker:
+    """One sandboxed worker process and its two pipes."""
+
+    def __init__(self, files: WorkerFiles, box: Path, *, use_bwrap, limits, exclude, errlog):
+        self.sandbox = sb.Sandbox(
+            box=box,
+            limits=limits,
+            exclude=exclude,
+            uid=sb.sandbox_uid(),
+            use_bwrap=use_bwrap,
+            overlays=[
+                (str(files.ddglib_copy), str(sb._ddglib_dir())),
+                (str(files.worker), _WORKER_PATH),
+            ],
+            hide=list(files.hide_paths),
+        )
+        self.sandbox.prepare()
+        to_r, self.to_w = os.pipe()
+        self.from_r, from_w = os.pipe()
+        if use_bwrap:
+            argv = [sys.executable, "-I", _WORKER_PATH, str(to_r), str(from_w)]
+        else:  # no overlay without the sandbox: put the emptied copy first on sys.path
+            boot = (
+                "import runpy, sys; root, script = sys.argv[1:3]; "
+                "sys.argv = [script, *sys.argv[3:]]; sys.path.insert(0, root); "
+                + "".join(f"sys.modules[{h!r}] = None; " for h in _hidden_names(files))
+                + "runpy.run_path(script, run_name='__main__')"
+            )
+            argv = [sys.executable, "-I", "-c", boot, files.root, str(files.worker), str(to_r)]
+            argv.append(str(from_w))
+        self.errlog = errlog
+        with open(errlog, "ab") as err:
+            self.proc = subprocess.Popen(
+                self.sandbox.command(argv),
+                pass_fds=(to_r, from_w),
+                stdin=subprocess.DEVNULL,
+                stdout=subprocess.DEVNULL,
+                stderr=err,
+                start_new_session=True,
+            )
+        os.close(to_r)
+        os.close(from_w)
+        self.use_bwrap = use_bwrap
+
+    def send(self, meta: dict, value=None, has_value=False) -> None:
+        frame = wire.encode_frame(meta, value, has_value=has_value, allow_recipes=True)
+        try:
+            wire.write_all(self.to_w, frame)
+        except OSError:
+            raise _WorkerGone() from None
+
+    def receive(self, timeout: float | None) -> dict:
+        """The next message; raises TimeoutError or _WorkerGone."""
+        deadline = None if timeout is None else time.monotonic() + timeout
+        while True:
+            left = None if deadline is None else max(0.0, deadline - time.monotonic())
+            ready, _, _ = select.select([self.from_r], [], [], left)
+            if ready:
+                break
+            if deadline is not None and time.monotonic() >= deadline:
+                raise TimeoutError()
+        try:
+            payload = wire.read_frame(self.from_r)
+        except wire.FrameError:
+            raise _WorkerGone() from None
+        if payload is None:
+            raise _WorkerGone()
+        return wire.decode_payload(payload)
+
+    def clean_up_strays(self) -> None:
+        if self.use_bwrap and self.proc.poll() is None:
+            sb.kill_strays(self.proc.pid)
+
+    def returncode(self) -> int | None:
+        try:
+            return self.proc.wait(timeout=2)
+        except subprocess.TimeoutExpired:
+            return None
+
+    def kill(self) -> None:
+        with contextlib.suppress(ProcessLookupError, PermissionError):
+            os.killpg(self.proc.pid, signal.SIGKILL)
+        with contextlib.suppress(ProcessLookupError):
+            self.proc.kill()
+        with contextlib.suppress(Exception):
+            self.proc.wait(timeout=5)
+        for fd in (self.to_w, self.from_r):
+            with contextlib.suppress(OSError):
+                os.close(fd)
+        shutil.rmtree(self.sandbox.box, ignore_errors=True)
+
+
+def _hidden_names(files: WorkerFiles) -> list[str]:
+    return [Path(p).name for p in files.hide_paths]
+
+
+# ---------------------------------------------------------------------------------------------
+# a session: the worker, restarted as needed, and the calls the replay makes
+# ---------------------------------------------------------------------------------------------
+
+
+class _Session:
+    def __init__(
+        self,
+        plan: AssignmentPlan,
+        files: WorkerFiles,
+        cells,
+        work: Path,
+        *,
+        use_bwrap,
+        limits,
+        exclude,
+        deadline,
+    ):
+        self.plan, self.files, self.cells = plan, files, cells
+        self.work, self.use_bwrap, self.limits, self.exclude = work, use_bwrap, limits, exclude
+        self.deadline = deadline
+        self.worker: _Worker | None = None
+        self.bad_cells: dict[str, str] = {}  # label -> what happened
+        self.cell_errors: dict[str, str] = {}
+        self.hung: dict[str, str] = {}
+        self.restarts = 0
+        self.broken: str | None = None
+        self.recipes: dict[int, tuple[object, wire.Recipe]] = {}
+        self.n_started = 0
+
+    # -- lifecycle -----------------------------------------------------------------------------
+
+    def _left(self) -> float:
+        return max(0.0, self.deadline - time.monotonic())
+
+    def _start(self) -> None:
+        self.n_started += 1
+        box = self.work / f"worker-{self.n_started}"
+        self.worker = _Worker(
+            self.files,
+            box,
+            use_bwrap=self.use_bwrap,
+            limits=self.limits,
+            exclude=self.exclude,
+            errlog=self.work / "worker-stderr.log",
+        )
+        try:
+            hello = self.worker.receive(min(120.0, self._left() + 1))
+        except (TimeoutError, _WorkerGone):
+            rc = self.worker.returncode()
+            self.worker.kill()
+            self.worker = None
+            tail = _tail(self.work / "worker-stderr.log")
+            why = describe_exit(rc, self.use_bwrap, "it")
+            raise Unavailable(f"the regrade worker did not start ({why}){tail}") from None
+        if hello.get("op") != "hello":
+            self.worker.kill()
+            self.worker = None
+            raise Unavailable(f"the regrade worker did not start: {hello.get('error', hello)}")
+        for label, src in self.cells:
+            if label in self.bad_cells:
+                continue
+            limit = min(self.plan.cell_time_limit, self._left())
+            try:
+                self.worker.send({"op": "exec", "source": src})
+                reply = self.worker.receive(limit + 2)
+            except TimeoutError:
+                self.bad_cells[label] = f"did not finish within {limit:g} s"
+                self._restart_after_failure()
+                return
+            except _WorkerGone:
+                rc = self.worker.returncode()
+                self.bad_cells[label] = describe_exit(rc, self.use_bwrap, "the worker")
+                self._restart_after_failure()
+                return
+            if reply.get("error"):
+                self.cell_errors.setdefault(label, str(reply["error"]))
+            self.worker.clean_up_strays()
+
+    def _restart_after_failure(self) -> None:
+        if self.worker is not None:
+            self.worker.kill()
+            self.worker = None
+        self.restarts += 1
+        if self.restarts > MAX_RESTARTS:
+            self.broken = "the process running your code failed too many times"
+            return
+        if self._left() <= 0:
+            self.broken = "the time for regrading this submission ran out"
+            return
+        self._start()
+
+    def ensure(self) -> None:
+        if self.broken:
+            raise _Broken(self.broken)
+        if self.worker is None:
+            self._start()
+        if self.broken:
+            raise _Broken(self.broken)
+
+    def close(self) -> None:
+        if self.worker is not None:
+            with contextlib.suppress(Exception):
+                self.worker.send({"op": "bye"})
+            self.worker.kill()
+            self.worker = None
+
+    # -- requests ------------------------------------------------------------------------------
+
+    def _transport(self, x, depth=0):
+        """Replace objects built by ddglib calls with their recipes; refuse other objects."""
+        if depth > 20:
+            raise Unavailable("an argument nested too deeply to send")
+        if id(x) in self.recipes and self.recipes[id(x)][0] is x:
+            return self.recipes[id(x)][1]
+        if isinstance(x, tuple) and not hasattr(type(x), "_fields"):
+            return tuple(self._transport(i, depth + 1) for i in x)
+        if isinstance(x, list):
+            return [self._transport(i, depth + 1) for i in x]
+        if isinstance(x, dict):
+            return {k: self._transport(v, depth + 1) for k, v in x.items()}
+        return x
+
+    def call(self, name: str, args, kwargs, mesh=None, time_limit=None):
+        from ddglib import grading
+
+        where = f" on {mesh}" if mesh else ""
+        if name in self.hung:
+            raise grading.GradingError(
+                f"{name}{where}: not run, because {name} did not finish within {self.hung[name]} "
+                "earlier in this notebook (a loop that never ends?)."
+            )
+        value = [list(self._transport(tuple(args))), self._transport(dict(kwargs))]
+        _check_sendable(value)
+        try:
+            self.ensure()
+        except _Broken as err:
+            raise grading.GradingError(f"{name}{where}: not run: {err}.") from None
+        limit = grading.DEFAULT_TIME_LIMIT if time_limit is None else float(time_limit)
+        if self.plan.call_time_limit is not None and time_limit is None:
+            limit = float(self.plan.call_time_limit)
+        assert self.worker is not None
+        try:
+            self.worker.send({"op": "call", "name": name}, value, has_value=True)
+            reply = self.worker.receive(min(limit, self._left()) + 2)
+        except TimeoutError:
+            self.hung[name] = f"{limit:g} s"
+            self._restart_after_failure()
+            raise grading.GradingError(
+                f"{name}{where} did not finish within {limit:g} s (a loop that never ends, or far "
+                "too slow?)."
+            ) from None
+        except _WorkerGone:
+            rc = self.worker.returncode()
+            self._restart_after_failure()
+            how = describe_exit(rc, self.use_bwrap, "the process running your code")
+            raise grading.GradingError(f"{name}{where}: {how} while it ran.") from None
+        except wire.FrameError as err:
+            self._restart_after_failure()
+            raise grading.GradingError(
+                f"{name}{where} sent back something unreadable: {err}."
+            ) from None
+        self.worker.clean_up_strays()
+        op = reply.get("op")
+        if op == "result":
+            result = reply.get("value")
+            bad = _first_rejected(result)
+            if bad is not None:
+                raise grading.GradingError(
+                    f"{name}{where} returned {_article(bad.type_name)}, which the grader cannot "
+                    "check: return numbers or numpy arrays (or tuples or lists of them)."
+                )
+            return result
+        if op == "raised":
+            raise _raised_error(name, where, reply)
+        raise grading.GradingError(f"{name}{where}: unexpected answer from the worker.")
+
+    def get(self, name: str):
+        """The student's top-level ``name``: ("missing" | "callable" | "value", value)."""
+        try:
+            self.ensure()
+            assert self.worker is not None
+            self.worker.send({"op": "get", "name": name})
+            reply = self.worker.receive(min(30.0, self._left()) + 2)
+        except (_Broken, TimeoutError, _WorkerGone, wire.FrameError):
+            if self.worker is not None:
+                self._restart_after_failure()
+            return "missing", None
+        return str(reply.get("kind")), reply.get("value")
+
+
+class _Broken(Exception):
+    pass
+
+
+def _tail(path: Path, n: int = 600) -> str:
+    try:
+        text = path.read_text(encoding="utf-8", errors="replace").strip()
+    except OSError:
+        return ""
+    return f": {text[-n:]}" if text else ""
+
+
+def _article(type_name: str) -> str:
+    return ("an " if type_name[:1].lower() in "aeiou" else "a ") + type_name
+
+
+def _first_rejected(x, depth=0):
+    if isinstance(x, wire.Rejected):
+        return x
+    if depth < 30 and isinstance(x, (tuple, list)):
+        for i in x:
+            r = _first_rejected(i, depth + 1)
+            if r is not None:
+                return r
+    return None
+
+
+def _check_sendable(value) -> None:
+    """Raise Unavailable when an argument is not plain data (the worker could not rebuild it)."""
+    enc = wire._Encoder(allow_recipes=True)
+    tree = enc.enc(value)
+
+    def walk(node):
+        if isinstance(node, dict):
+            if node.get("t") == "rejected":
+                raise Unavailable(
+                    f"an argument of type {node.get('type')} cannot be sent to the worker"
+                )
+            for v in node.values():
+                walk(v)
+        elif isinstance(node, list):
+            for v in node:
+                walk(v)
+
+    walk(tree)
+
+
+def _raised_error(name: str, where: str, reply: dict):
+    """The exception the replay raises for a student's function that raised in the worker."""
+    from ddglib import grading
+
+    ename = str(reply.get("ename", "Exception"))[:100]
+    evalue = str(reply.get("evalue", ""))[:4000]
+    if reply.get("blocked") or ename == "ReferenceBlocked":
+        dotted = str(reply.get("blocked") or "the ddglib reference")
+        return grading.GradingError(grading._reference_message(name, dotted, where))
+    if ename == "NotDefined":
+        return grading.GradingError(
+            f"no function named {name!r} is defined in the notebook. Run the cell where you "
+            f"define it (keep the name {name!r} and its arguments as given), then run this test "
+            "again."
+        )
+    if ename == "NotImplementedError":
+        return grading.GradingError(
+            f"{name} is not implemented yet: it raises NotImplementedError. Replace the "
+            "`raise NotImplementedError()` line with your code."
+        )
+    line = str(reply.get("where", ""))[:500]
+    return grading.GradingError(f"{name}{where} raised {ename}: {evalue}{line}")
+
+
+class _StudentFunction:
+    """Stands in the replay's namespace for a function the student defines in the worker."""
+
+    def __init__(self, session: _Session, name: str):
+        self.session, self.name = session, name
+        self.__name__ = name
+
+    def __call__(self, *args, **kwargs):
+        from ddglib import grading
+        from ddglib.validation import DDGInputError
+
+        try:
+            return self.session.call(self.name, args, kwargs)
+        except grading.GradingError as err:
+            text = str(err)
+            marker = f"{self.name} raised "
+            if text.startswith(marker):
+                ename = text[len(marker) :].split(":", 1)[0]
+                exc = getattr(builtins, ename, None)
+                if ename == "DDGInputError":
+                    raise DDGInputError(text) from None
+                if isinstance(exc, type) and issubclass(exc, Exception):
+                    raise exc(text) from None
+            raise
+
+
+# ---------------------------------------------------------------------------------------------
+# the replay's namespace: ddglib.grading routed to the worker
+# ---------------------------------------------------------------------------------------------
+
+
+def _grading_proxy(session: _Session):
+    from ddglib import grading
+
+    mod = types.ModuleType("ddglib.grading")
+    mod.__dict__.update({k: v for k, v in vars(grading).items() if not k.startswith("__")})
+
+    def call(name, *args, mesh=None, time_limit=None, **kwargs):
+        return session.call(name, args, kwargs, mesh, time_limit)
+
+    def compare(
+        name,
+        *args,
+        mesh=None,
+        rtol=1e-7,
+        atol=1e-10,
+        sign=None,
+        item=None,
+        time_limit=None,
+        fields=None,
+        **kwargs,
+    ):
+        import ddglib as real
+
+        expected = getattr(real, name)(*copy.deepcopy(args), **copy.deepcopy(kwargs))
+        got = session.call(name, args, kwargs, mesh, time_limit)
+        grading._compare_value(
+            got,
+            expected,
+            what=name,
+            mesh=mesh,
+            rtol=rtol,
+            atol=atol,
+            sign=sign,
+            item=item,
+            fields=fields,
+        )
+
+    def student(name, namespace=None):
+        return _StudentFunction(session, name)
+
+    def forbid(*names):
+        return None  # read from the test cells in advance (see load_plan)
+
+    mod.call, mod.compare, mod.student, mod.forbid = call, compare, student, forbid
+    return mod
+
+
+class _RecordingDdglib(types.ModuleType):
+    """``ddglib`` for the replay: the real package, but objects its functions build remember
+    how they were built (so the worker can build them too)."""
+
+    def __init__(self, session: _Session, grading_mod):
+        super().__init__("ddglib")
+        import ddglib
+
+        self._real, self._session, self._grading = ddglib, session, grading_mod
+
+    def __getattr__(self, name):
+        if name == "grading":
+            return self._grading
+        obj = getattr(self._real, name)
+        if isinstance(obj, types.FunctionType) and not name.startswith("_"):
+            session = self._session
+
+            def recorded(*args, **kwargs):
+                out = obj(*args, **kwargs)
+                if not _plain(out):
+                    with contextlib.suppress(Unavailable):
+                        recipe = wire.Recipe(
+                            name, session._transport(args), session._transport(kwargs)
+                        )
+                        session.recipes[id(out)] = (out, recipe)
+                return out
+
+            recorded.__name__ = name
+            recorded.__doc__ = obj.__doc__
+            return recorded
+        return obj
+
+
+def _plain(x, depth=0) -> bool:
+    import numpy as np
+
+    if x is None or isinstance(x, (bool, int, float, complex, str, np.ndarray, np.generic)):
+        return True
+    if depth < 10 and isinstance(x, (tuple, list)):
+        return all(_plain(i, depth + 1) for i in x)
+    return False
+
+
+def _namespace(session: _Session, plan_nb: NotebookPlan) -> dict:
+    grading_mod = _grading_proxy(session)
+    ddg = _RecordingDdglib(session, grading_mod)
+    real_import = builtins.__import__
+
+    def hooked(name, globals=None, locals=None, fromlist=(), level=0):
+        mod = real_import(name, globals, locals, fromlist, level)
+        if level == 0 and (name == "ddglib" or name.startswith("ddglib.")):
+            if name == "ddglib.grading" and fromlist:
+                return grading_mod
+            if name == "ddglib" or not fromlist:
+                return ddg
+        return mod
+
+    b = dict(vars(builtins))
+    b["__import__"] = hooked
+    ns = {"__builtins__": b, "__name__": "__regrade__"}
+    exec(compile(plan_nb.setup, "<instructor imports>", "exec"), ns)
+    for fn in plan_nb.graded_functions:
+        ns[fn] = _StudentFunction(session, fn)
+    return ns
+
+
+def _free_names(source: str) -> set[str]:
+    try:
+        tree = ast.parse(source)
+    except SyntaxError:
+        return set()
+    loaded = {
+        n.id for n in ast.walk(tree) if isinstance(n, ast.Name) and isinstance(n.ctx, ast.Load)
+    }
+    return loaded - _assigned_names(source) - set(dir(builtins))
+
+
+# ---------------------------------------------------------------------------------------------
+# results
+# ---------------------------------------------------------------------------------------------
+
+
+@dataclass
+class RegradeCell:
+    notebook: str
+    grade_id: str
+    points: float
+    score: float
+    status: str  # "pass" | "fail" | "unavailable"
+    message: str = ""
+
+
+@dataclass
+class RegradeResult:
+    cells: list[RegradeCell] = field(default_factory=list)
+    notes: list[str] = field(default_factory=list)
+    seconds: float = 0.0
+    available: bool = True
+
+    def by_id(self) -> dict[tuple[str, str], RegradeCell]:
+        return {(c.notebook, c.grade_id): c for c in self.cells}
+
+    @property
+    def score(self) -> float:
+        return sum(c.score for c in self.cells)
+
+    def to_dict(self) -> dict:
+        return asdict(self)
+
+    @classmethod
+    def from_dict(cls, d: dict) -> RegradeResult:
+        return cls(
+            cells=[RegradeCell(**c) for c in d.get("cells", [])],
+            notes=list(d.get("notes", [])),
+            seconds=float(d.get("seconds", 0.0)),
+            available=bool(d.get("available", True)),
+        )
+
+
+def _one_line(text: str, limit: int = 600) -> str:
+    text = " ".join(str(text).split())
+    return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
+def regrade(
+    plan: AssignmentPlan,
+    files: WorkerFiles,
+    notebooks: dict[str, Path],
+    work: Path,
+    *,
+    use_bwrap: bool,
+    limits: sb.Limits | None = None,
+    exclude: list[Path] | None = None,
+    time_limit: float = 600.0,
+) -> RegradeResult:
+    """Regrade one submission (``notebooks``: notebook name -> the student's file)."""
+    start = time.monotonic()
+    deadline = start + time_limit
+    work = Path(work)
+    work.mkdir(parents=True, exist_ok=True)
+    limits = limits or sb.Limits()
+    result = RegradeResult(notes=list(files.notes))
+    for name, plan_nb in plan.notebooks.items():
+        path = notebooks.get(name)
+        submission = None
+        if path is not None:
+            try:
+                submission = nbs.read(Path(path))
+            except Exception as err:
+                result.notes.append(f"{name}.ipynb could not be read ({type(err).__name__})")
+        if submission is None:
+            for t in plan_nb.tests:
+                result.cells.append(
+                    RegradeCell(name, t.grade_id, t.points, 0.0, "fail", "no notebook to grade")
+                )
+            continue
+        cells = student_cells(plan_nb, submission)
+        session = _Session(
+            plan,
+            files,
+            cells,
+            work / name,
+            use_bwrap=use_bwrap,
+            limits=limits,
+            exclude=list(exclude or []),
+            deadline=deadline,
+        )
+        try:
+            result.cells += _replay(session, plan, plan_nb)
+        finally:
+            session.close()
+        for label, what in session.bad_cells.items():
+            result.notes.append(f"{name}: cell {label} {what} in the regrade and was skipped")
+        if session.broken:
+            result.notes.append(f"{name}: {session.broken}")
+    result.available = not all(c.status == "unavailable" for c in result.cells) or not result.cells
+    result.seconds = time.monotonic() - start
+    return result
+
+
+def _replay(session: _Session, plan: AssignmentPlan, plan_nb: NotebookPlan) -> list[RegradeCell]:
+    from ddglib import grading
+
+    out = []
+    try:
+        session.ensure()
+        ns = _namespace(session, plan_nb)
+    except (Unavailable, _Broken) as err:
+        return [
+            RegradeCell(plan_nb.name, t.grade_id, t.points, 0.0, "unavailable", _one_line(err))
+            for t in plan_nb.tests
+        ]
+    for t in plan_nb.tests:
+        if t.grade_id in plan.skip:
+            out.append(
+                RegradeCell(
+                    plan_nb.name,
+                    t.grade_id,
+                    t.points,
+                    0.0,
+                    "unavailable",
+                    f"not regraded: {plan.skip[t.grade_id]}",
+                )
+            )
+            continue
+        try:
+            code = compile(t.source, f"<test cell {t.grade_id}>", "exec")
+            missing_instructor = []
+            for name in sorted(_free_names(t.source) - set(ns)):
+                kind, value = session.get(name)
+                if kind == "callable":
+                    ns[name] = _StudentFunction(session, name)
+                elif kind == "value":
+                    ns[name] = value
+                elif name in plan_nb.instructor_names:
+                    missing_instructor.append(name)
+            if missing_instructor:
+                raise Unavailable(
+                    f"the test uses {', '.join(missing_instructor)} from an instructor cell "
+                    "that the regrade does not run"
+                )
+            exec(code, ns)
+        except Unavailable as err:
+            out.append(
+                RegradeCell(plan_nb.name, t.grade_id, t.points, 0.0, "unavailable", _one_line(err))
+            )
+            continue
+        except grading.GradingError as err:
+            out.append(RegradeCell(plan_nb.name, t.grade_id, t.points, 0.0, "fail", _one_line(err)))
+            continue
+        except Exception as err:
+            text = f"{type(err).__name__}: {err}"
+            out.append(
+                RegradeCell(plan_nb.name, t.grade_id, t.points, 0.0, "fail", _one_line(text))
+            )
+            continue
+        out.append(RegradeCell(plan_nb.name, t.grade_id, t.points, t.points, "pass"))
+    return out
