@@ -380,7 +380,7 @@ def lint_solution(nb, name: str) -> list[str]:
         if meta.get("solution") and cell.cell_type == "code":
             if BEGIN_SOLUTION not in src:
                 problems.append(f"{name}: solution cell {gid} has no '{BEGIN_SOLUTION}' region")
-            for fn in _function_defs(src):
+            for fn in (f for f in _function_defs(src) if not f.name.startswith("_")):
                 lib = _library_signature(fn.name)
                 if lib is None:
                     problems.append(
