@@ -55,6 +55,7 @@ __all__ = [
     "check_scalar",
     "check_integer",
     "check_true",
+    "check_loops",
     "forbid",
     "rigid_motion",
     "jitter",
@@ -83,6 +84,9 @@ _EQUIVALENTS = {
     "point_mesh_distance": ("igl.point_mesh_squared_distance", "igl.signed_distance"),
     "hausdorff_distance": ("igl.hausdorff",),
 }
+
+# Functions whose result is a list of cycles, compared with check_loops.
+_CYCLE_RESULTS = {"boundary_loops"}
 
 # Extra names a test cell asked to forbid for the rest of the notebook (see :func:`forbid`).
 _FORBIDDEN: set[str] = set()
@@ -748,6 +752,71 @@ def check_true(condition, message: str, *, what: str | None = None, mesh: str | 
         raise GradingError((_prefix(what, mesh) if what else "") + message)
 
 
+def _canonical_cycle(loop) -> tuple[int, ...]:
+    """A cycle written from its smallest vertex, in the direction whose second vertex is smaller."""
+    a = [int(x) for x in loop]
+    k = a.index(min(a))
+    fwd = a[k:] + a[:k]
+    back = [fwd[0]] + fwd[1:][::-1]
+    return tuple(min(fwd, back))
+
+
+def check_loops(received, expected, *, what: str, mesh: str | None = None):
+    """Check a list of vertex cycles (boundary loops): any order, any start, either direction.
+
+    ``expected`` is a list of integer arrays. A set of vertices in the wrong order is a wrong
+    loop: the walking order matters.
+    """
+    if received is None:
+        _fail(what, mesh, "your function returned None. Did you forget the `return` statement?")
+    if isinstance(received, np.ndarray) and received.ndim == 2:
+        received = list(received)
+    if not isinstance(received, (list, tuple)):
+        _fail(
+            what,
+            mesh,
+            f"expected a list of {len(expected)} loop(s) (integer arrays), got "
+            f"{_type_name(received)}.",
+        )
+    if len(received) != len(expected):
+        _fail(what, mesh, f"expected {len(expected)} loop(s), got {len(received)}.")
+    got = []
+    for i, loop in enumerate(received):
+        a = np.asarray(loop)
+        if a.ndim != 1 or a.dtype.kind not in "iu":
+            _fail(
+                what,
+                mesh,
+                f"loop {i} should be a 1-D array of vertex indices, got shape {a.shape} "
+                f"and dtype {a.dtype}.",
+            )
+        if len(a) and a[0] == a[-1] and len(a) > 1:
+            _fail(
+                what, mesh, f"loop {i} repeats its first vertex at the end; list each vertex once."
+            )
+        got.append(_canonical_cycle(a) if len(a) else ())
+    want = sorted(_canonical_cycle(np.asarray(e)) for e in expected)
+    missing = [w for w in want if w not in got]
+    if missing:
+        w = missing[0]
+        same_set = [g for g in got if set(g) == set(w)]
+        if same_set:
+            _fail(
+                what,
+                mesh,
+                f"a loop has the right {len(w)} vertices in the wrong order (walk along the "
+                f"boundary edges): expected the cycle {list(w)[:12]}{'...' * (len(w) > 12)}.",
+            )
+        sizes_w = sorted(len(x) for x in want)
+        sizes_g = sorted(len(x) for x in got)
+        _fail(
+            what,
+            mesh,
+            f"wrong loops: expected loops of {sizes_w} vertices, got loops of {sizes_g}; "
+            f"for example no loop of yours is the cycle through vertices {list(w)[:8]}...",
+        )
+
+
 def compare(
     name: str,
     *args,
@@ -776,6 +845,9 @@ def compare(
     reference = getattr(ddglib, name)
     expected = reference(*copy.deepcopy(args), **copy.deepcopy(kwargs))
     got = _call(_caller_globals(1), name, args, kwargs, mesh, time_limit)
+    if name in _CYCLE_RESULTS:
+        check_loops(got, expected, what=name, mesh=mesh)
+        return
     _compare_value(
         got,
         expected,
