@@ -145,4 +145,5 @@ def jl(browser, lab, shots):
         yield page
     finally:
         context.close()
-        lab.shutdown_kernels()
+        if lab.proc.poll() is None:
+            lab.shutdown_kernels()
