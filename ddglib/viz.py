@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import importlib.util
 import os
+import sys
 
 import numpy as np
 
@@ -102,6 +103,8 @@ def setup_notebook(backend: str | None = None) -> str:
     - Uses pyvista's ``document`` theme (white background, dark text) with a window of
       700 x 500 pixels, and sets matplotlib's figure size, resolution and font size for inline
       figures.
+    - Keeps trame-vtklocal from loading: it would download VTK.wasm at run time, and the views
+      here do not need it.
     - Calling it again changes nothing that was not asked for: it is idempotent.
 
     Examples
@@ -111,6 +114,10 @@ def setup_notebook(backend: str | None = None) -> str:
     True
     """
     os.environ.setdefault("VTK_DEFAULT_OPENGL_WINDOW", "vtkEGLRenderWindow")
+    # trame-pyvista loads trame-vtklocal when it can, and that fetches VTK.wasm from the internet
+    # each time a view's server starts (offline, it prints a traceback into a cell). The kit's
+    # views do not use it, and trame-pyvista skips it on ImportError.
+    sys.modules.setdefault("trame.widgets.vtklocal", None)
     if backend is None:
         backend = os.environ.get("PYVISTA_JUPYTER_BACKEND") or (
             "trame" if _trame_available() else "static"
