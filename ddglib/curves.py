@@ -47,6 +47,9 @@ __all__ = [
     "FrenetFrame",
     "arc_length",
     "dual_lengths",
+    "resample_by_arc_length",
+    "signed_area",
+    "fit_circle",
     "helix",
     "frenet_frame",
     "osculating_circle",
@@ -201,6 +204,162 @@ def dual_lengths(P, closed: bool = True) -> np.ndarray:
     P = _polyline(P, closed, 3)
     _, _, l_prev, l_next, _ = _vertex_tangents(P, closed)
     return 0.5 * (l_prev + l_next)
+
+
+def resample_by_arc_length(P, n: int, closed: bool = False) -> np.ndarray:
+    """Points equally spaced in arc length along a polyline or a closed polygon.
+
+    Parameters
+    ----------
+    P : (k, d) array_like, d = 2 or 3
+        Vertices in order; a closed polygon lists each vertex once.
+    n : int
+        Number of points to return (>= 2 for an open polyline, >= 3 for a closed polygon).
+    closed : bool, default False
+        Read ``P`` as a closed polygon (an edge from the last vertex back to the first).
+
+    Returns
+    -------
+    Q : (n, d) float64
+        Open: ``Q[0] = P[0]``, ``Q[-1] = P[-1]`` and the points at arc lengths
+        :math:`s_j = jL/(n-1)` in between. Closed: ``Q[0] = P[0]`` and the points at
+        :math:`s_j = jL/n`, ``j = 0 .. n-1`` (the first point is not repeated), so ``Q`` is again a
+        closed polygon listed once.
+
+    Notes
+    -----
+    Each point is the linear interpolation on the edge that contains its arc length
+    (:func:`arc_length` with ``cumulative=True``), so ``Q`` lies on ``P`` and its chords are all
+    equal to first order. To sample a smooth curve by arc length, resample a fine polyline of it:
+    the points are then within :math:`O(h^2 \\kappa)` of the curve for a fine spacing ``h``.
+    Zero-length edges (repeated vertices) are allowed; a polyline of zero length is refused.
+
+    Examples
+    --------
+    >>> resample_by_arc_length([[0, 0], [1, 0], [3, 0]], 4)
+    array([[0., 0.],
+           [1., 0.],
+           [2., 0.],
+           [3., 0.]])
+    >>> resample_by_arc_length([[0, 0], [2, 0], [2, 2], [0, 2]], 8, closed=True)[:3]
+    array([[0., 0.],
+           [1., 0.],
+           [2., 0.]])
+    """
+    P = _polyline(P, closed, 3 if closed else 2)
+    n = as_positive_int(n, "n", minimum=3 if closed else 2)
+    X = np.concatenate([P, P[:1]]) if closed else P
+    E = np.diff(X, axis=0)
+    lengths = np.linalg.norm(E, axis=1)
+    s = np.concatenate([[0.0], np.cumsum(lengths)])
+    total = float(s[-1])
+    if total == 0.0:
+        raise DDGInputError(
+            f"P has length 0 (all {P.shape[0]} vertices coincide); nothing to resample"
+        )
+    targets = total * np.arange(n) / (n if closed else n - 1)
+    edge = np.clip(np.searchsorted(s, targets, side="right") - 1, 0, E.shape[0] - 1)
+    t = np.divide(targets - s[edge], lengths[edge], out=np.zeros(n), where=lengths[edge] > 0)
+    Q = X[edge] + t[:, None] * E[edge]
+    if not closed:
+        Q[-1] = P[-1]  # exactly, not up to the rounding of the cumulative sum
+    return Q
+
+
+def signed_area(P) -> float:
+    """Signed area enclosed by a closed planar polygon (the shoelace formula).
+
+    Parameters
+    ----------
+    P : (n, 2) array_like
+        Vertices of a closed polygon, each listed once, n >= 3.
+
+    Returns
+    -------
+    float
+        :math:`A = \\tfrac12 \\sum_i (x_i y_{i+1} - x_{i+1} y_i)`, units of length². Positive when
+        the polygon runs counter-clockwise, negative clockwise.
+
+    Notes
+    -----
+    Green's theorem, :math:`A = \\tfrac12 \\oint x\\,dy - y\\,dx`, is exact on polygons. For a
+    self-intersecting polygon it is :math:`\\int w(x)\\,dA`, each region counted with its winding
+    number ``w`` (a figure eight gives 0). Unchanged by translations; a reflection flips the
+    sign. Together with :func:`arc_length` it gives the isoperimetric ratio
+    :math:`4\\pi A / L^2 \\le 1`, with equality only for a circle.
+
+    Examples
+    --------
+    >>> signed_area([[0, 0], [2, 0], [2, 1], [0, 1]])
+    2.0
+    >>> signed_area([[0, 0], [0, 1], [2, 1], [2, 0]])
+    -2.0
+    """
+    P = _planar_polygon(P)
+    X = P - P.mean(axis=0)  # fewer cancelling digits far from the origin; the area is the same
+    x, y = X[:, 0], X[:, 1]
+    return float(0.5 * (x @ np.roll(y, -1) - y @ np.roll(x, -1)))
+
+
+def fit_circle(P) -> tuple[np.ndarray, float]:
+    """Least-squares circle through planar points (Kåsa's algebraic fit).
+
+    Parameters
+    ----------
+    P : (n, 2) array_like
+        At least 3 points, not all on one line.
+
+    Returns
+    -------
+    center : (2,) float64
+    radius : float
+        Exact (up to rounding) when the points lie on a circle.
+
+    Notes
+    -----
+    Kåsa's fit minimizes the algebraic residual
+    :math:`\\sum_i (\\lVert p_i - c\\rVert^2 - r^2)^2`, which is linear in
+    :math:`(c, k = r^2 - \\lVert c\\rVert^2)`:
+    :math:`2 p_i \\cdot c + k = \\lVert p_i \\rVert^2` in the least-squares sense, and
+    :math:`r = \\sqrt{k + \\lVert c \\rVert^2}`. The points are centred at their mean first, which
+    keeps the system well conditioned. Unlike the geometric fit (minimizing
+    :math:`\\sum (\\lVert p_i - c\\rVert - r)^2`, iterative) it needs no starting guess; for noisy
+    points on a short arc it underestimates the radius.
+
+    References
+    ----------
+    I. Kåsa, "A circle fitting procedure and its error analysis", IEEE Transactions on
+    Instrumentation and Measurement 25(1), 1976.
+
+    Examples
+    --------
+    >>> center, radius = fit_circle([[3, 1], [1, 3], [-1, 1], [1, -1]])
+    >>> np.round(center, 12) + 0.0, round(radius, 12)
+    (array([1., 1.]), 2.0)
+    """
+    P = as_points(P, "P", dims=(2,), min_points=3)
+    mean = P.mean(axis=0)
+    X = P - mean
+    A = np.column_stack([2.0 * X, np.ones(X.shape[0])])
+    b = np.einsum("ij,ij->i", X, X)
+    sol, _, rank, sv = np.linalg.lstsq(A, b, rcond=None)
+    scale = float(np.abs(X).max())
+    if rank < 3 or sv[-1] <= 1e-12 * max(sv[0], np.finfo(float).tiny) or scale == 0.0:
+        raise DDGInputError(
+            f"P ({P.shape[0]} points) lies on a line (or in a point): no circle fits it"
+        )
+    c = sol[:2]
+    radius = float(np.sqrt(max(sol[2] + c @ c, 0.0)))
+    return c + mean, radius
+
+
+def _planar_polygon(P, name: str = "P") -> np.ndarray:
+    a = as_points(P, name, dims=(2, 3), min_points=3)
+    if a.shape[1] != 2:
+        raise DDGInputError(
+            f"{name} should be a planar polygon of shape (n, 2), got shape {a.shape}"
+        )
+    return a
 
 
 # --------------------------------------------------------------------------------------------

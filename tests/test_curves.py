@@ -9,9 +9,12 @@ from ddglib.curves import (
     curve_shortening_flow,
     discrete_curvature,
     dual_lengths,
+    fit_circle,
     frenet_frame,
     helix,
     osculating_circle,
+    resample_by_arc_length,
+    signed_area,
     signed_curvature,
     turning_angles,
     turning_number,
@@ -399,6 +402,125 @@ def test_every_flow_keeps_a_regular_polygon_regular(kind):
         np.testing.assert_allclose(edges, edges.mean(), rtol=1e-12)
         np.testing.assert_allclose(turning_angles(X), 2 * np.pi / 10, rtol=1e-11)
     np.testing.assert_allclose(traj[-1].mean(axis=0), [0.5, 0.5], atol=1e-13)
+
+
+# ---------------------------------------------------------------------------------------------
+# resampling by arc length, signed area, circle fit
+
+
+def test_resample_square_and_polyline_by_hand():
+    Q = resample_by_arc_length(2 * SQUARE, 8, closed=True)
+    np.testing.assert_allclose(
+        Q, [[0, 0], [1, 0], [2, 0], [2, 1], [2, 2], [1, 2], [0, 2], [0, 1]], atol=1e-15
+    )
+    # open: both ends kept, spacing L / (n - 1); a repeated vertex changes nothing
+    P = [[0.0, 0, 0], [1, 0, 0], [1, 0, 0], [1, 3, 0]]
+    np.testing.assert_allclose(
+        resample_by_arc_length(P, 5),
+        [[0, 0, 0], [1, 0, 0], [1, 1, 0], [1, 2, 0], [1, 3, 0]],
+        atol=1e-15,
+    )
+    np.testing.assert_array_equal(resample_by_arc_length(P, 2), [[0, 0, 0], [1, 3, 0]])
+
+
+def test_resample_lies_on_the_polygon_with_equal_arc_length_steps():
+    P = blob(40)
+    n = 97
+    Q = resample_by_arc_length(P, n, closed=True)
+    np.testing.assert_array_equal(Q[0], P[0])
+    # every point lies on an edge of P (distance 0), at arc length j L / n along P
+    A, B = P, np.roll(P, -1, axis=0)
+    lengths = np.linalg.norm(B - A, axis=1)
+    t = np.clip(np.einsum("qej,ej->qe", Q[:, None] - A[None], B - A) / lengths**2, 0, 1)
+    dist = np.linalg.norm(Q[:, None] - (A + t[..., None] * (B - A)), axis=2)
+    edge = dist.argmin(axis=1)
+    assert dist.min(axis=1).max() < 1e-14
+    s = arc_length(P, closed=True, cumulative=True)[edge] + t[np.arange(n), edge] * lengths[edge]
+    L = arc_length(P, closed=True)
+    np.testing.assert_allclose(s, L * np.arange(n) / n, rtol=0, atol=1e-13)
+
+
+def test_resample_regular_polygon_returns_its_vertices():
+    P = regular_polygon(9, 2.0, phase=0.3)
+    np.testing.assert_allclose(resample_by_arc_length(P, 9, closed=True), P, atol=1e-14)
+    np.testing.assert_allclose(resample_by_arc_length(P, 18, closed=True)[::2], P, atol=1e-14)
+
+
+def test_resampled_smooth_curve_has_unit_speed_to_second_order():
+    errors = []
+    for n in (100, 200, 400):
+        t = 2 * np.pi * np.arange(20 * n) / (20 * n)
+        X = resample_by_arc_length(np.column_stack([2 * np.cos(t), np.sin(t)]), n, closed=True)
+        chords = np.linalg.norm(np.roll(X, -1, axis=0) - X, axis=1)
+        errors.append(np.abs(chords / chords.mean() - 1).max())
+    # equal arc-length steps give chords equal up to the curvature term O(h^2)
+    assert errors[0] / errors[1] > 3.5 and errors[1] / errors[2] > 3.5, errors
+
+
+def test_signed_area_by_hand_and_invariants():
+    assert signed_area(SQUARE) == 1.0
+    assert signed_area(SQUARE[::-1]) == -1.0
+    assert signed_area([[0, 0], [4, 0], [0, 3]]) == 6.0
+    figure_eight = [[0, 0], [1, 1], [1, 0], [0, 1]]  # two opposite loops of equal area
+    assert abs(signed_area(figure_eight)) < 1e-15
+    P = blob(50)
+    a = signed_area(P)
+    Q, _ = np.linalg.qr(np.random.default_rng(3).normal(size=(2, 2)))
+    np.testing.assert_allclose(signed_area(P @ Q.T + [1e3, -2e3]), np.linalg.det(Q) * a, rtol=1e-10)
+    np.testing.assert_allclose(signed_area(2.5 * P), 6.25 * a, rtol=1e-13)
+
+
+@pytest.mark.parametrize("n", [3, 10, 1000])
+def test_signed_area_of_regular_polygons(n):
+    exact = 0.5 * n * 1.5**2 * np.sin(2 * np.pi / n)
+    np.testing.assert_allclose(signed_area(regular_polygon(n, 1.5, (2.0, -1.0))), exact, rtol=1e-13)
+
+
+def test_signed_area_converges_on_an_ellipse():
+    err = [abs(signed_area(ellipse(n)[0]) - 2 * np.pi) for n in (32, 64, 128)]
+    assert 3.9 < err[0] / err[1] < 4.1 and 3.9 < err[1] / err[2] < 4.1  # O(n^-2)
+
+
+def test_fit_circle_is_exact_on_circles_and_close_with_noise():
+    P, _ = cyclic_polygon(12, R=2.0, center=(0.3, -0.2))
+    c, r = fit_circle(P)
+    np.testing.assert_allclose(c, [0.3, -0.2], atol=1e-13)
+    np.testing.assert_allclose(r, 2.0, rtol=1e-13)
+    # three points determine the circle
+    c3, r3 = fit_circle([[1e6 + 1, 5], [1e6, 6], [1e6 - 1, 5]])
+    np.testing.assert_allclose(c3, [1e6, 5], atol=1e-8)
+    np.testing.assert_allclose(r3, 1, rtol=1e-9)
+    rng = np.random.default_rng(2)
+    t = rng.uniform(0, 2 * np.pi, 2000)
+    noisy = 5.0 * np.column_stack([np.cos(t), np.sin(t)]) + 0.01 * rng.normal(size=(2000, 2))
+    c, r = fit_circle(noisy + [3, 4])
+    np.testing.assert_allclose(c, [3, 4], atol=2e-3)
+    np.testing.assert_allclose(r, 5, atol=2e-3)
+
+
+def test_resample_area_and_fit_errors():
+    with pytest.raises(DDGInputError, match="n should be an integer >= 3"):
+        resample_by_arc_length(SQUARE, 2, closed=True)
+    with pytest.raises(DDGInputError, match="n should be an integer >= 2"):
+        resample_by_arc_length(SQUARE, 1.5)
+    with pytest.raises(DDGInputError, match="closed should be True or False"):
+        resample_by_arc_length(SQUARE, 5, closed=1)
+    with pytest.raises(DDGInputError, match="has length 0"):
+        resample_by_arc_length([[1, 1], [1, 1], [1, 1]], 5)
+    with pytest.raises(DDGInputError, match="NaN or inf"):
+        resample_by_arc_length([[0, 0], [np.inf, 0]], 5)
+    with pytest.raises(DDGInputError, match=r"planar polygon of shape \(n, 2\)"):
+        signed_area(np.column_stack([SQUARE, np.zeros(4)]))
+    with pytest.raises(DDGInputError, match="at least 3 points"):
+        signed_area([[0, 0], [1, 0]])
+    with pytest.raises(DDGInputError, match="lies on a line"):
+        fit_circle([[0, 0], [1, 1], [2, 2], [3, 3]])
+    with pytest.raises(DDGInputError, match="lies on a line"):
+        fit_circle([[1, 1], [1, 1], [1, 1]])
+    with pytest.raises(DDGInputError, match=r"P should have shape \(n, 2\)"):
+        fit_circle(np.zeros((5, 3)))
+    with pytest.raises(DDGInputError, match="at least 3 points"):
+        fit_circle([[0, 0], [1, 0]])
 
 
 # ---------------------------------------------------------------------------------------------
