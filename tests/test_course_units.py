@@ -1,0 +1,220 @@
+"""The pieces of ddglib.course that need no grading run: submissions, notebooks, feedback, CLI.
+
+(The proofs and a whole class are graded in test_course_check.py and test_course_grade.py.)
+"""
+
+from __future__ import annotations
+
+import copy
+import zipfile
+from pathlib import Path
+
+import nbformat
+import pytest
+
+from ddglib.course import notebooks as nbs
+from ddglib.course.layout import Course, CourseError
+from ddglib.course.preprocessors import HideHiddenTests, strip_hidden_tests
+from ddglib.course.submissions import discover
+
+ROOT = Path(__file__).resolve().parents[1]
+COURSE = Course(ROOT)
+A = "03_discrete_curves"
+NB = "discrete_curves"
+
+
+def _touch(path: Path, text: str = "{}") -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(text)
+
+
+# ---------------------------------------------------------------------------------------------
+# finding submissions
+# ---------------------------------------------------------------------------------------------
+
+
+def test_discover_layouts(tmp_path):
+    subs = tmp_path / "subs"
+    _touch(subs / "alice" / f"{NB}.ipynb")
+    _touch(subs / "bob" / A / f"{NB}.ipynb")
+    _touch(subs / "carol" / f"{NB} (2).ipynb")
+    _touch(subs / "dave" / "notes.txt")
+    _touch(subs / "bad name!" / f"{NB}.ipynb")
+    _touch(subs / "stray.ipynb")
+    (subs / ".ipynb_checkpoints").mkdir()
+    found, notes = discover(subs, A, [NB], tmp_path / "work")
+    by = {f.student_id: f for f in found}
+    assert sorted(by) == ["alice", "bad name!", "bob", "carol", "dave"]
+    assert by["alice"].files[NB].name == f"{NB}.ipynb"
+    assert by["bob"].files[NB].parent.name == A
+    assert by["carol"].files[NB].name == f"{NB} (2).ipynb" and "renamed" in by["carol"].notes[0]
+    assert by["dave"].files == {} and "no discrete_curves.ipynb" in by["dave"].notes[0]
+    assert not by["bad name!"].valid_id and by["alice"].valid_id
+    assert any("stray.ipynb" in n for n in notes)
+
+
+def test_discover_zip_with_enclosing_folder_and_unsafe_entries(tmp_path):
+    z = tmp_path / "class.zip"
+    with zipfile.ZipFile(z, "w") as zf:
+        zf.writestr(f"export/alice/{NB}.ipynb", "{}")
+        zf.writestr(f"export/bob/{NB}.ipynb", "{}")
+        zf.writestr(f"../evil/{NB}.ipynb", "{}")
+        zf.writestr(f"__MACOSX/alice/._{NB}.ipynb", "")
+    found, _ = discover(z, A, [NB], tmp_path / "work")
+    assert [f.student_id for f in found] == ["alice", "bob"]
+    assert not (tmp_path / "evil").exists()
+
+
+def test_discover_instructor_mistakes(tmp_path):
+    with pytest.raises(CourseError, match="does not exist"):
+        discover(tmp_path / "missing", A, [NB], tmp_path)
+    (tmp_path / "empty").mkdir()
+    with pytest.raises(CourseError, match="no student folders"):
+        discover(tmp_path / "empty", A, [NB], tmp_path)
+    _touch(tmp_path / "notazip.zip", "plain text")
+    with pytest.raises(CourseError, match="neither a folder"):
+        discover(tmp_path / "notazip.zip", A, [NB], tmp_path)
+
+
+def test_course_layout():
+    assert COURSE.source.name == "solutions" and COURSE.release.name == "exercises"
+    assert A in COURSE.assignments()
+    assert COURSE.notebook_names(A) == [NB]
+    with pytest.raises(CourseError, match="unknown assignment 'nope'; the course has: "):
+        COURSE.require("nope")
+    assert COURSE.settings["timeout"] == 30
+
+
+# ---------------------------------------------------------------------------------------------
+# notebooks: secrets, filled submissions, mistakes, lint
+# ---------------------------------------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def solution():
+    return nbs.read(COURSE.source / A / f"{NB}.ipynb")
+
+
+@pytest.fixture(scope="module")
+def release():
+    return nbs.read(COURSE.release / A / f"{NB}.ipynb")
+
+
+def test_filled_submission_has_solutions_but_no_hidden_tests(solution, release):
+    filled = nbs.filled_submission(release, solution)
+    text = "\n".join(c.source for c in filled.cells)
+    assert "BEGIN SOLUTION" not in text and "BEGIN HIDDEN TESTS" not in text
+    assert "np.arctan2(cross, dot)" in text  # the model solution's code
+    secrets = nbs.secret_lines(solution)
+    assert not any(s in text for s in secrets["hidden test"])
+
+
+def test_apply_mistake_and_its_errors(solution, release):
+    filled = nbs.filled_submission(release, solution)
+    m = nbs.Mistake(
+        "x",
+        "",
+        ["test_turning_angles"],
+        patches=[{"cell": "turning_angles", "old": "np.arctan2(cross, dot)", "new": "0 * dot"}],
+    )
+    wrong = nbs.apply_mistake(filled, m)
+    src = [
+        c.source for c in wrong.cells if nbs.nbgrader_meta(c).get("grade_id") == "turning_angles"
+    ][0]
+    assert "0 * dot" in src and "np.arctan2(cross, dot)" not in src
+    bad = nbs.Mistake(
+        "y", "", [], patches=[{"cell": "turning_angles", "old": "no such text", "new": ""}]
+    )
+    with pytest.raises(nbs.MistakeError, match="occurs 0 times"):
+        nbs.apply_mistake(filled, bad)
+    with pytest.raises(nbs.MistakeError, match="no cell with grade_id 'nope'"):
+        nbs.apply_mistake(filled, nbs.Mistake("z", "", [], replace={"nope": "x"}))
+
+
+def test_every_mistakes_file_applies(solution):
+    for toml in sorted(COURSE.mistakes_dir.glob("*.toml")):
+        a = toml.stem
+        assert a in COURSE.assignments(), f"{toml.name} names no assignment"
+        for name in COURSE.notebook_names(a):
+            src = nbs.read(COURSE.source / a / f"{name}.ipynb")
+            rel = nbs.read(COURSE.release / a / f"{name}.ipynb")
+            filled = nbs.filled_submission(rel, src)
+            ids = {nbs.nbgrader_meta(c)["grade_id"] for c in nbs.graded_cells(src)}
+            for m in nbs.load_mistakes(toml):
+                assert m.lose and set(m.lose) <= ids, f"{a}/{m.name}: unknown test cells {m.lose}"
+                nbs.apply_mistake(filled, m)
+
+
+def test_lint_finds_structural_problems(solution):
+    assert nbs.lint_solution(solution, "ok") == []
+    broken = copy.deepcopy(solution)
+    broken.cells[0].source = broken.cells[0].source.replace(
+        "**Points: 20 in all**", "**Points: 21 in all**"
+    )
+    for cell in broken.cells:
+        if nbs.nbgrader_meta(cell).get("grade_id") == "turning_number":
+            cell.source = cell.source.replace(
+                "def turning_number(P, *, rounded=True):", "def turning_number(P, rounded=False):"
+            )
+    problems = nbs.lint_solution(broken, "b")
+    assert any("announces 21 points, but the cells add up to 20" in p for p in problems)
+    assert any(
+        "turning_number(P, rounded=False) in the notebook differs from ddglib.turning_number" in p
+        for p in problems
+    )
+
+
+# ---------------------------------------------------------------------------------------------
+# feedback without hidden tests
+# ---------------------------------------------------------------------------------------------
+
+
+def test_strip_hidden_tests():
+    src = "a = 1\n### BEGIN HIDDEN TESTS\nsecret()\n### END HIDDEN TESTS\nb = 2"
+    assert strip_hidden_tests(src) == ("a = 1\nb = 2", True)
+    assert strip_hidden_tests(src, "# hidden")[0] == "a = 1\n# hidden\nb = 2"
+    assert strip_hidden_tests("x", "#")[1] is False
+
+
+def test_feedback_html_shows_hidden_tests_unless_removed(solution, tmp_path):
+    """nbconvert's HTML of a graded notebook quotes hidden tests; HideHiddenTests removes them."""
+    from nbconvert import HTMLExporter
+
+    nb = copy.deepcopy(solution)
+    for cell in nb.cells:  # a failure traceback that quotes the hidden line that raised
+        if nbs.nbgrader_meta(cell).get("grade_id") == "test_flow_invariants":
+            cell.outputs = [
+                nbformat.v4.new_output(
+                    "error",
+                    ename="GradingError",
+                    evalue="the length should decrease",
+                    traceback=[line for line in cell.source.split("\n") if "check_true" in line],
+                )
+            ]
+    hidden = nbs.secret_lines(solution)["hidden test"]
+    plain = tmp_path / "plain.html"
+    plain.write_text(HTMLExporter().from_notebook_node(nb)[0])
+    assert any(s in nbs.visible_text(plain) for s in hidden)
+    exporter = HTMLExporter()
+    exporter.register_preprocessor(HideHiddenTests, enabled=True)
+    clean = tmp_path / "clean.html"
+    clean.write_text(exporter.from_notebook_node(nb)[0])
+    text = nbs.visible_text(clean)
+    assert not [s for s in hidden if s in text]
+    assert "hidden tests ran here" in text and "GradingError: the length should decrease" in text
+
+
+# ---------------------------------------------------------------------------------------------
+# validate: nbgrader validate exits 0 on failing tests; ddg-course validate does not
+# ---------------------------------------------------------------------------------------------
+
+
+def test_validate_reports_failures_with_exit_status(capsys):
+    from ddglib.course.cli import main
+
+    assert main(["validate", str(COURSE.release / A / f"{NB}.ipynb")]) == 1
+    out = capsys.readouterr().out
+    assert "test failed" in out and "not implemented yet" in out
+    assert main(["validate", str(COURSE.source / A / f"{NB}.ipynb")]) == 0
+    assert "every test passes" in capsys.readouterr().out
+    assert main(["validate", "no/such/notebook.ipynb"]) == 2
