@@ -78,13 +78,27 @@ class _Topology:
     count: np.ndarray  # (k,) number of half-edges (faces) on each edge
 
 
+def _edge_keys(F: np.ndarray, n: int) -> np.ndarray:
+    """(3m,) int64 key ``min * n + max`` of the undirected edge of each half-edge ``i * m + f``.
+
+    Half-edge ``i * m + f`` runs from ``F[f, i]`` to ``F[f, (i + 1) % 3]``; ``n`` exceeds every
+    vertex index, so equal keys mean the same undirected edge.
+    """
+    m = F.shape[0]
+    keys = np.empty((3, m), dtype=np.int64)
+    for i in range(3):  # the three half-edges of every face
+        a, b = F[:, i], F[:, (i + 1) % 3]
+        np.minimum(a, b, out=keys[i])
+        keys[i] *= n
+        keys[i] += np.maximum(a, b)
+    return keys.ravel()
+
+
 def _topology(F: np.ndarray) -> _Topology:
     m = F.shape[0]
     he = np.concatenate([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]])
-    lo = he.min(axis=1)
-    hi = he.max(axis=1)
     n = int(F.max()) + 1
-    key, he_edge, count = np.unique(lo * n + hi, return_inverse=True, return_counts=True)
+    key, he_edge, count = np.unique(_edge_keys(F, n), return_inverse=True, return_counts=True)
     E = np.column_stack([key // n, key % n]).astype(np.int64)
     he_face = np.tile(np.arange(m, dtype=np.int64), 3)
     return _Topology(F, he, he_face, he_edge.ravel().astype(np.int64), E, count)
@@ -345,6 +359,12 @@ def boundary_vertex_mask(F, n) -> np.ndarray:
     mask : (n,) bool
         True at vertices of some edge that lies in exactly one face.
 
+    Notes
+    -----
+    One sort of the 3m undirected edge keys ``min * n + max``: a key that occurs once is a
+    boundary edge. Edges in three or more faces are not boundary edges (see
+    :func:`boundary_edges`). All False on a closed mesh.
+
     Examples
     --------
     >>> boundary_vertex_mask([[0, 1, 2], [2, 1, 3]], 5).tolist()
@@ -352,9 +372,15 @@ def boundary_vertex_mask(F, n) -> np.ndarray:
     """
     n = as_positive_int(n, "n")
     F = as_faces(F, n, "F")
-    t = _topology(F)
+    keys = _edge_keys(F, n)
+    keys.sort()
+    starts = np.empty(keys.size + 1, dtype=bool)  # where a run of equal keys starts (and ends)
+    starts[0] = starts[-1] = True
+    np.not_equal(keys[1:], keys[:-1], out=starts[1:-1])
+    single = keys[starts[:-1] & starts[1:]]  # runs of length 1: edges in exactly one face
     mask = np.zeros(n, dtype=bool)
-    mask[t.E[t.count == 1].ravel()] = True
+    mask[single // n] = True
+    mask[single % n] = True
     return mask
 
 

@@ -519,6 +519,29 @@ def test_mesh_functions_reject_bad_input(fn, V, F, match):
         fn(V, F)
 
 
+def test_boundary_vertex_mask_agrees_with_boundary_edges_on_awkward_meshes():
+    """Flipped faces, an edge in three faces, a pinched vertex, unused vertices: the mask is the
+    set of vertices of the edges in exactly one face, whatever the mesh looks like."""
+    V, F = icosphere(2)
+    F = F.copy()
+    F[::7] = F[::7, ::-1]  # inconsistent orientation does not matter
+    fin = np.array([[F[0, 0], F[0, 1], V.shape[0]]])  # a third face on edge F[0, :2]
+    pinch = np.array([[V.shape[0] + 1, V.shape[0] + 2, 5], [V.shape[0] + 3, V.shape[0] + 4, 5]])
+    cases = {
+        "flipped faces": (F, V.shape[0]),
+        "fin": (np.concatenate([F, fin]), V.shape[0] + 3),
+        "pinched": (np.concatenate([F[10:], pinch]), V.shape[0] + 7),
+    }
+    for name, (FF, n) in cases.items():
+        expected = np.zeros(n, dtype=bool)
+        expected[boundary_edges(FF).ravel()] = True
+        np.testing.assert_array_equal(boundary_vertex_mask(FF, n), expected, err_msg=name)
+    assert not boundary_vertex_mask(F, V.shape[0]).any()
+    # the fin's edge is in three faces: not a boundary edge, but the fin's other two edges are
+    mask = boundary_vertex_mask(cases["fin"][0], V.shape[0] + 3)
+    assert np.flatnonzero(mask).tolist() == sorted([F[0, 0], F[0, 1], V.shape[0]])
+
+
 def test_boundary_vertex_mask_errors():
     with pytest.raises(DDGInputError, match="holds vertex index 2, but V has only 2"):
         boundary_vertex_mask(TRI_F, 2)
