@@ -226,8 +226,8 @@ def uv_sphere(
 
 
 def torus(
-    R: float = 1.0, r: float = 0.4, n_major: int = 48, n_minor: int = 24
-) -> tuple[np.ndarray, np.ndarray]:
+    R: float = 1.0, r: float = 0.4, n_major: int = 48, n_minor: int = 24, *, return_uv: bool = False
+) -> tuple[np.ndarray, np.ndarray] | tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Ring torus around the z axis, closed, genus 1.
 
     Parameters
@@ -240,6 +240,8 @@ def torus(
         Samples of the angle ``u`` around the z axis.
     n_minor : int >= 3
         Samples of the angle ``v`` around the tube.
+    return_uv : bool, default False
+        Also return the angles of every vertex.
 
     Returns
     -------
@@ -248,6 +250,11 @@ def torus(
         :math:`v_j = 2\\pi j / n_{minor}`, i.e. at
         :math:`((R + r\\cos v)\\cos u, (R + r\\cos v)\\sin u, r\\sin v)`.
     F : (2 * n_major * n_minor, 3) int64, counter-clockwise seen from outside.
+    UV : (n_major * n_minor, 2) float64, only with ``return_uv=True``
+        ``UV[k] = (u, v)`` of vertex k, both in :math:`[0, 2\\pi)`: the parameters at which
+        :func:`ddglib.torus_surface` (Lecture 2's parametric torus) evaluates exact curvatures.
+        Not a seamless parametrization of the mesh: the faces of the last column and row wrap
+        from :math:`2\\pi - \\Delta` back to 0.
 
     Notes
     -----
@@ -263,6 +270,9 @@ def torus(
     ((32, 3), (64, 3))
     >>> V[0].tolist()
     [2.5, 0.0, 0.0]
+    >>> V, F, UV = torus(2.0, 0.5, 8, 4, return_uv=True)
+    >>> np.round(UV[5] / np.pi, 6)                   # vertex 1 * 4 + 1: u = 2π/8, v = 2π/4
+    array([0.25, 0.5 ])
     """
     R = _as_positive_float(R, "R")
     r = _as_positive_float(r, "r")
@@ -270,12 +280,16 @@ def torus(
         raise DDGInputError(f"torus needs 0 < r < R (a ring torus); got R={R}, r={r}")
     n_major = as_positive_int(n_major, "n_major", minimum=3)
     n_minor = as_positive_int(n_minor, "n_minor", minimum=3)
+    if not isinstance(return_uv, (bool, np.bool_)):
+        raise DDGInputError(f"return_uv should be True or False, got {return_uv!r}")
     u = 2.0 * np.pi * np.arange(n_major) / n_major
     v = 2.0 * np.pi * np.arange(n_minor) / n_minor
     U, W = np.meshgrid(u, v, indexing="ij")
     rho = R + r * np.cos(W)
     V = np.stack([rho * np.cos(U), rho * np.sin(U), r * np.sin(W)], axis=-1).reshape(-1, 3)
     F = _grid_faces(n_major, n_minor, periodic_u=True, periodic_v=True)
+    if return_uv:
+        return np.ascontiguousarray(V), F, np.column_stack([U.ravel(), W.ravel()])
     return np.ascontiguousarray(V), F
 
 

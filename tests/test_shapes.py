@@ -160,6 +160,25 @@ def test_torus_vertex_positions_follow_the_parametrisation():
     np.testing.assert_allclose(V[i * nv + j], expect, rtol=0, atol=1e-14)
 
 
+def test_torus_returns_the_angles_of_its_vertices():
+    R, r, nu, nv = 3.0, 1.0, 12, 8
+    V, F, UV = torus(R, r, nu, nv, return_uv=True)
+    V0, F0 = torus(R, r, nu, nv)
+    np.testing.assert_array_equal(V, V0)
+    np.testing.assert_array_equal(F, F0)
+    assert UV.shape == (nu * nv, 2) and UV.dtype == np.float64
+    assert UV.min() >= 0 and UV.max() < 2 * np.pi
+    u, v = UV.T
+    rho = R + r * np.cos(v)
+    np.testing.assert_allclose(
+        V, np.column_stack([rho * np.cos(u), rho * np.sin(u), r * np.sin(v)]), rtol=0, atol=1e-14
+    )
+    # the angles recovered from the positions (what a caller had to do before)
+    np.testing.assert_allclose(np.mod(np.arctan2(V[:, 1], V[:, 0]), 2 * np.pi), u, atol=1e-12)
+    with pytest.raises(DDGInputError, match="return_uv should be True or False"):
+        torus(R, r, nu, nv, return_uv="yes")
+
+
 @pytest.mark.parametrize("nu,nv", [(6, 6), (12, 8), (48, 24)])
 def test_torus_topology_and_orientation(nu, nv):
     R, r = 2.0, 0.7
