@@ -22,7 +22,7 @@ from collections.abc import Callable
 import numpy as np
 
 from .mesh import require_manifold
-from .validation import DDGInputError, as_positive_int
+from .validation import DDGInputError, as_positive_int, as_vertices, check_choice
 
 __all__ = [
     "icosphere",
@@ -34,6 +34,7 @@ __all__ = [
     "catenoid",
     "implicit_surface",
     "genus_surface",
+    "perturb",
 ]
 
 
@@ -789,3 +790,160 @@ def genus_surface(
     n_cells = int(np.ceil(float((hi - lo).max()) / h))
     hi = lo + h * np.ceil((hi - lo) / h)
     return implicit_surface(fn, np.stack([lo, hi]), resolution=n_cells)
+
+
+# --------------------------------------------------------------------------------------------
+# perturbations
+# --------------------------------------------------------------------------------------------
+
+PERTURB_DISTRIBUTIONS = ("ball", "normal", "box")
+
+
+def _vertex_directions(N, n: int, d: int, name: str) -> np.ndarray:
+    """Validate (n, d) direction vectors and return them normalized; refuse zero rows."""
+    N = as_vertices(N, name, dim=d)
+    if N.shape[0] != n:
+        raise DDGInputError(
+            f"{name} should have one row per vertex, shape ({n}, {d}); got {N.shape}"
+        )
+    length = np.linalg.norm(N, axis=1)
+    if np.any(length == 0):
+        i = int(np.flatnonzero(length == 0)[0])
+        raise DDGInputError(f"{name} has {int((length == 0).sum())} zero row(s); first is row {i}")
+    return N / length[:, None]
+
+
+def _vertex_mask(fixed, n: int) -> np.ndarray:
+    """A boolean (n,) mask from a mask or from a list of vertex indices."""
+    a = np.asarray(fixed)
+    if a.dtype == bool:
+        if a.shape != (n,):
+            raise DDGInputError(f"fixed should be a boolean mask of shape ({n},), got {a.shape}")
+        return a
+    if a.dtype.kind not in "iu" or a.ndim != 1:
+        raise DDGInputError(
+            "fixed should be a boolean mask of the vertices or a 1-D array of vertex indices, "
+            f"got shape {a.shape} and dtype {a.dtype}"
+        )
+    bad = a[(a < 0) | (a >= n)]
+    if bad.size:
+        raise DDGInputError(
+            f"fixed holds vertex index {int(bad[0])}, but V has {n} vertices "
+            f"(valid indices are 0..{n - 1})"
+        )
+    mask = np.zeros(n, dtype=bool)
+    mask[a] = True
+    return mask
+
+
+def perturb(
+    V,
+    amount: float,
+    *,
+    seed=0,
+    distribution: str = "ball",
+    fixed=None,
+    tangent_to=None,
+    along=None,
+    project: Callable[[np.ndarray], np.ndarray] | None = None,
+) -> np.ndarray:
+    """Move vertices by random offsets: turn a regular mesh into an irregular or noisy one.
+
+    Parameters
+    ----------
+    V : (n, 3) or (n, 2) float64
+        Vertex positions (only they change; the faces stay as they are).
+    amount : float >= 0
+        Size of the offsets, in the units of ``V`` (e.g. ``0.3 * mean_edge_length(V, F)``).
+    seed : int, None or numpy.random.Generator, default 0
+        Passed to :func:`numpy.random.default_rng`: the same seed gives the same offsets; a
+        Generator is used as it is (and advanced).
+    distribution : {"ball", "normal", "box"}
+        ``"ball"``: uniform in the ball of radius ``amount`` of the allowed directions (a disk in
+        the tangent plane with ``tangent_to``, the segment ``[-amount, amount]`` with ``along``),
+        so no vertex moves farther than ``amount``. ``"normal"``: a Gaussian with standard
+        deviation ``amount`` along each allowed direction. ``"box"``: each coordinate uniform in
+        ``[-amount, amount]`` (axis-aligned; not combined with ``tangent_to`` or ``along``).
+    fixed : (n,) bool or (k,) int, optional
+        Vertices that stay where they are, e.g. ``boundary_vertex_mask(F, len(V))``.
+    tangent_to : (n, d) float64, optional
+        Normals: offsets lie in the plane perpendicular to each (the tangent plane), so a flat
+        mesh stays flat and a sphere is only slid along itself (to first order).
+    along : (n, d) float64, optional
+        Directions: offsets are multiples of each (noise along the normals).
+    project : callable, optional
+        ``project(X) -> (n, d)`` applied to the moved positions, e.g. back onto a sphere with
+        ``lambda X: X / np.linalg.norm(X, axis=1, keepdims=True)``. Fixed vertices keep their
+        original positions exactly.
+
+    Returns
+    -------
+    (n, d) float64
+        New positions; ``V`` itself is not modified.
+
+    Notes
+    -----
+    Offsets are drawn for every vertex, fixed ones included, so a vertex's offset does not depend
+    on ``fixed``. ``"ball"`` draws a uniform direction (a normalized Gaussian in the allowed
+    k-dimensional subspace) and a radius :math:`\\text{amount}\\cdot U^{1/k}`, which is uniform in
+    the k-ball. Small amounts (below about a third of the shortest edge for ``"ball"``) keep
+    every triangle of a reasonable mesh from folding over; large ones produce the obtuse and
+    skinny triangles on which uniform and cotan operators differ.
+
+    Examples
+    --------
+    >>> V = np.array([[0.0, 0, 0], [1, 0, 0], [0, 1, 0]])
+    >>> W = perturb(V, 0.1, fixed=[0], tangent_to=[[0, 0, 1]] * 3)
+    >>> bool((W[0] == V[0]).all()), bool((W[:, 2] == 0).all())
+    (True, True)
+    >>> bool(np.linalg.norm(W - V, axis=1).max() <= 0.1)
+    True
+    """
+    V = as_vertices(V, "V", dim=(2, 3))
+    n, d = V.shape
+    amount = _as_positive_float(amount, "amount", allow_zero=True)
+    check_choice(distribution, "distribution", PERTURB_DISTRIBUTIONS)
+    if tangent_to is not None and along is not None:
+        raise DDGInputError("give tangent_to or along, not both")
+    if distribution == "box" and (tangent_to is not None or along is not None):
+        raise DDGInputError(
+            'distribution="box" is axis-aligned: use "ball" or "normal" with tangent_to or along'
+        )
+    if project is not None and not callable(project):
+        raise DDGInputError(f"project should be a callable X -> X, got {type(project).__name__}")
+    mask = None if fixed is None else _vertex_mask(fixed, n)
+    try:
+        rng = np.random.default_rng(seed)
+    except (TypeError, ValueError) as err:
+        raise DDGInputError(f"seed should be an int, None or a numpy Generator: {err}") from None
+
+    if distribution == "box":
+        offset = amount * rng.uniform(-1.0, 1.0, size=(n, d))
+    else:
+        if along is not None:
+            D = _vertex_directions(along, n, d, "along")
+            g = rng.standard_normal((n, 1))
+            k = 1
+        else:
+            g = rng.standard_normal((n, d))
+            k = d
+            if tangent_to is not None:
+                N = _vertex_directions(tangent_to, n, d, "tangent_to")
+                g -= np.einsum("ij,ij->i", g, N)[:, None] * N  # a Gaussian in the tangent plane
+                k = d - 1
+        if distribution == "ball":
+            length = np.linalg.norm(g, axis=1, keepdims=True)
+            radius = amount * rng.uniform(size=(n, 1)) ** (1.0 / k)
+            g = g * np.divide(radius, length, out=np.zeros_like(length), where=length > 0)
+        else:
+            g = amount * g
+        offset = g * D if along is not None else g
+
+    X = V + offset
+    if project is not None:
+        X = as_vertices(project(X), "project(X)", dim=d)
+        if X.shape[0] != n:
+            raise DDGInputError(f"project(X) should return shape ({n}, {d}), got {X.shape}")
+    if mask is not None:
+        X[mask] = V[mask]
+    return X

@@ -18,6 +18,7 @@ from ddglib.shapes import (
     helicoid,
     icosphere,
     implicit_surface,
+    perturb,
     torus,
     uv_sphere,
 )
@@ -414,6 +415,119 @@ def test_implicit_surface_cut_by_the_box_is_closed_at_the_wall():
         assert np.all(V[cap, 0] > -0.1) and cap.sum() > 50
         np.testing.assert_allclose(np.linalg.norm(V[~cap], axis=1), 1.0, atol=0.02)
         assert _min_angle_deg(V, F) > 0.5
+
+
+# ------------------------------------------------------------------------------------------
+# perturb
+# ------------------------------------------------------------------------------------------
+
+
+def test_perturb_box_is_the_classic_uniform_jitter():
+    V, _ = icosphere(2)
+    W = perturb(V, 0.05, seed=7, distribution="box")
+    expected = V + 0.05 * np.random.default_rng(7).uniform(-1.0, 1.0, size=V.shape)
+    np.testing.assert_array_equal(W, expected)
+    assert np.abs(W - V).max() <= 0.05
+
+
+def test_perturb_ball_is_bounded_and_uniform():
+    V = np.zeros((40000, 3))
+    D = perturb(V, 0.2, seed=1)
+    r = np.linalg.norm(D, axis=1)
+    assert r.max() <= 0.2
+    # uniform in the ball: P(|x| < a/2) = 1/8, and no direction is preferred
+    assert abs((r < 0.1).mean() - 1 / 8) < 0.01
+    np.testing.assert_allclose(D.mean(axis=0), 0, atol=3e-3)
+    np.testing.assert_allclose(np.cov(D.T), np.eye(3) * 0.2**2 / 5, atol=5e-4)
+
+
+def test_perturb_normal_has_the_given_standard_deviation():
+    D = perturb(np.zeros((40000, 3)), 0.3, seed=2, distribution="normal")
+    np.testing.assert_allclose(D.std(axis=0), 0.3, rtol=0.02)
+
+
+def test_perturb_in_the_tangent_plane_and_along_normals():
+    V, F = icosphere(3)
+    W = perturb(V, 0.02, seed=3, tangent_to=V)
+    D = W - V
+    np.testing.assert_allclose(np.einsum("ij,ij->i", D, V), 0, atol=1e-15)
+    r = np.linalg.norm(D, axis=1)
+    assert r.max() <= 0.02 and abs((r < 0.01).mean() - 1 / 4) < 0.04  # uniform in a disk
+    # normals of any length; a flat mesh stays flat
+    Vd, _ = disk(6)
+    Wd = perturb(Vd, 0.05, seed=4, tangent_to=np.tile([0.0, 0.0, 5.0], (len(Vd), 1)))
+    assert np.all(Wd[:, 2] == 0)
+    A = perturb(V, 0.02, seed=5, along=V, distribution="normal")
+    np.testing.assert_allclose(np.cross(A - V, V), 0, atol=1e-15)
+    assert np.abs(np.linalg.norm(A, axis=1) - 1).max() > 0.02  # Gaussian: some beyond 1 std
+    B = perturb(V, 0.02, seed=5, along=V)
+    np.testing.assert_array_less(np.abs(np.linalg.norm(B, axis=1) - 1), 0.02 + 1e-15)
+
+
+def test_perturb_fixed_vertices_and_projection():
+    V, F = icosphere(3)
+    free = perturb(V, 0.05, seed=6, tangent_to=V)
+    mask = V[:, 2] > 0.5
+    W = perturb(V, 0.05, seed=6, tangent_to=V, fixed=mask)
+    np.testing.assert_array_equal(W[mask], V[mask])
+    np.testing.assert_array_equal(W[~mask], free[~mask])  # offsets do not depend on `fixed`
+    idx = np.flatnonzero(mask)
+    np.testing.assert_array_equal(perturb(V, 0.05, seed=6, tangent_to=V, fixed=idx), W)
+
+    def sphere(X):
+        return X / np.linalg.norm(X, axis=1, keepdims=True)
+
+    h = np.linalg.norm(V[F[:, 0]] - V[F[:, 1]], axis=1).mean()
+    P = perturb(V, 0.3 * h, seed=8, tangent_to=V, project=sphere, fixed=mask)
+    np.testing.assert_allclose(np.linalg.norm(P, axis=1), 1, rtol=1e-15)
+    np.testing.assert_array_equal(P[mask], V[mask])
+    # a tangential slide by 0.3 mean edge lengths folds no face of the icosphere
+    n = np.cross(P[F[:, 1]] - P[F[:, 0]], P[F[:, 2]] - P[F[:, 0]])
+    assert np.all(np.einsum("ij,ij->i", n, P[F].mean(axis=1)) > 0)
+
+
+def test_perturb_seeds_planar_points_and_input_unchanged():
+    V = np.random.default_rng(0).normal(size=(30, 2))
+    V0 = V.copy()
+    np.testing.assert_array_equal(perturb(V, 0.1, seed=3), perturb(V, 0.1, seed=3))
+    assert not np.array_equal(perturb(V, 0.1, seed=3), perturb(V, 0.1, seed=4))
+    rng = np.random.default_rng(9)
+    first, second = perturb(V, 0.1, seed=rng), perturb(V, 0.1, seed=rng)
+    assert not np.array_equal(first, second)  # a Generator is advanced, not restarted
+    np.testing.assert_array_equal(V, V0)
+    np.testing.assert_array_equal(perturb(V, 0.0), V)
+    assert perturb(V, 0.1).shape == (30, 2)
+
+
+@pytest.mark.parametrize(
+    "kwargs,match",
+    [
+        ({"amount": -0.1}, "amount should be a finite number >= 0"),
+        ({"amount": np.nan}, "amount should be a finite number"),
+        ({"amount": True}, "amount should be a positive number"),
+        ({"distribution": "cauchy"}, "distribution must be one of"),
+        ({"tangent_to": np.ones((12, 3)), "along": np.ones((12, 3))}, "not both"),
+        ({"distribution": "box", "tangent_to": np.ones((12, 3))}, "axis-aligned"),
+        ({"tangent_to": np.ones((11, 3))}, r"tangent_to should have one row per vertex"),
+        ({"tangent_to": np.ones((12, 2))}, r"tangent_to should have shape \(n, 3\)"),
+        ({"along": np.zeros((12, 3))}, "along has 12 zero row"),
+        ({"fixed": np.ones(11, dtype=bool)}, "boolean mask of shape"),
+        ({"fixed": [0, 12]}, "fixed holds vertex index 12"),
+        ({"fixed": [0.5]}, "1-D array of vertex indices"),
+        ({"project": "sphere"}, "project should be a callable"),
+        ({"project": lambda X: X[:5]}, r"project\(X\) should return shape"),
+        ({"project": lambda X: X * np.nan}, r"project\(X\) has 12 row"),
+        ({"seed": "abc"}, "seed should be"),
+    ],
+)
+def test_perturb_errors(kwargs, match):
+    V, _ = icosphere(0)
+    args = {"amount": 0.1}
+    args.update(kwargs)
+    with pytest.raises(DDGInputError, match=match):
+        perturb(V, **args)
+    with pytest.raises(DDGInputError, match=r"V should have shape"):
+        perturb(np.zeros((4, 4)), 0.1)
 
 
 # ------------------------------------------------------------------------------------------
