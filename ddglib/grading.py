@@ -976,7 +976,8 @@ def jitter(V: np.ndarray, amount: float, seed: int = 0) -> np.ndarray:
     ``amount`` is relative to the bounding-box diagonal of ``V``; the result stays a valid mesh for
     small amounts (1e-3 .. 2e-2), and makes regular test meshes irregular.
     """
+    from .shapes import perturb
+
     V = np.asarray(V, dtype=np.float64)
-    rng = np.random.default_rng(seed)
     diag = float(np.linalg.norm(V.max(axis=0) - V.min(axis=0)))
-    return V + amount * diag * rng.uniform(-1.0, 1.0, size=V.shape)
+    return perturb(V, amount * diag, seed=seed, distribution="box")
