@@ -56,9 +56,10 @@ MASS_KINDS = ("barycentric", "voronoi", "mixed")
 # ---------------------------------------------------------------------------------------------
 
 
-# Faces per block when per-corner values are summed into vertices: small enough that every
-# temporary of a block stays in cache, large enough that the per-block overhead is negligible.
-_BLOCK = 1 << 16
+# Faces per block: small enough that every temporary of a block stays in cache (and is reused
+# by the allocator instead of being mapped afresh, page by page, for each array), large enough
+# that the per-block overhead is negligible. 16k faces measured fastest on 1.3M-face meshes.
+_BLOCK = 1 << 14
 
 
 def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -84,10 +85,10 @@ class _Geometry:
     arithmetic fast (``np.take`` along rows, no ``np.roll`` or small-axis ``einsum``).
     """
 
-    def __init__(self, V: np.ndarray, F: np.ndarray, VT: np.ndarray | None = None):
+    def __init__(self, V: np.ndarray, F: np.ndarray, VT=None, FT=None):
         self.V, self.F = V, F
         self.n, self.m = V.shape[0], F.shape[0]
-        self.FT = np.ascontiguousarray(F.T)  # (3, m) vertex of each corner
+        self.FT = np.ascontiguousarray(F.T) if FT is None else FT  # (3, m) vertex of each corner
         self.VT = np.ascontiguousarray(V.T) if VT is None else VT  # (3, n) coordinates
 
     def at_corner(self, X: np.ndarray, i: int) -> np.ndarray:
@@ -157,8 +158,9 @@ class _Geometry:
         """Per-corner ``α n_T`` (three (3, m) arrays, x, y, z) and the weights ``α`` (3, m)."""
         if weighting == "uniform":
             w = np.ones((3, self.m))
-        elif weighting == "area":
+        elif weighting == "area":  # 2A n_T is the cross product itself
             w = np.broadcast_to(self.dbl, (3, self.m))
+            return [np.broadcast_to(self.cross[c], (3, self.m)) for c in range(3)] + [w]
         elif weighting == "angle":
             w = self.angles
         else:  # "max": sin θ / (|a| |b|) = 2A / (|a|² |b|²), a and b the edges leaving the corner
@@ -171,18 +173,32 @@ class _Geometry:
         return np.bincount(self.FT.ravel(), weights=np.ravel(corner_values), minlength=self.n)
 
     def cotan_laplacian(self) -> sp.csr_matrix:
-        n = self.n
-        half = 0.5 * self.cot.ravel()
-        # corner i weighs the edge opposite it, from F[:, i+1] to F[:, i+2]
-        a = self.FT[[1, 2, 0]].ravel()
-        b = self.FT[[2, 0, 1]].ravel()
-        rows = np.concatenate([a, b])
-        cols = np.concatenate([b, a])
-        off = sp.csr_matrix((np.concatenate([half, half]), (rows, cols)), shape=(n, n))
-        diag = -np.asarray(off.sum(axis=1)).ravel()
-        L = (off + sp.diags(diag, format="csr")).tocsr()
-        L.sort_indices()
-        return L
+        return _cotan_matrix(self.FT, self.n, 0.5 * self.cot)
+
+
+def _cotan_matrix(FT: np.ndarray, n: int, half_cot: np.ndarray) -> sp.csr_matrix:
+    """Assemble the cotan Laplacian from the (3, m) corner values ``½ cot θ_i``.
+
+    Corner i weighs the edge opposite it, from ``a = F[:, i+1]`` to ``b = F[:, i+2]``. The
+    matrix is ``L = W + Wᵀ`` with ``W[a, b] = ½ cot θ_i`` (3m entries, one per corner, summed
+    where two faces list the same directed edge) and, on W's diagonal, half of
+    ``L_aa = −Σ_b L_ab``, which ``W + Wᵀ`` doubles. Building the half-size W and adding its
+    transpose costs about half as much as summing the 6m symmetric entries in one COO -> CSR
+    conversion (the conversion is dominated by scattering entries and sorting each row).
+    """
+    index = np.int32 if n < np.iinfo(np.int32).max else np.int64
+    a = FT[[1, 2, 0]].ravel().astype(index)
+    b = FT[[2, 0, 1]].ravel().astype(index)
+    w = half_cot.ravel()
+    half_diag = -0.5 * (np.bincount(a, w, minlength=n) + np.bincount(b, w, minlength=n))
+    diag = np.arange(n, dtype=index)
+    W = sp.csr_matrix(
+        (np.concatenate([w, half_diag]), (np.concatenate([a, diag]), np.concatenate([b, diag]))),
+        shape=(n, n),
+    )
+    L = (W + W.T).tocsr()
+    L.sort_indices()
+    return L
 
 
 def _blocks(V: np.ndarray, F: np.ndarray, nondegenerate: bool = True, block: int | None = None):
@@ -195,10 +211,13 @@ def _blocks(V: np.ndarray, F: np.ndarray, nondegenerate: bool = True, block: int
     """
     block = _BLOCK if block is None else max(int(block), 1)
     VT = np.ascontiguousarray(V.T)
-    scale = float(np.sum((V.max(axis=0) - V.min(axis=0)) ** 2))
+    FT = np.ascontiguousarray(F.T)
+    # squared bounding-box diagonal, from the contiguous rows (a column reduction of V is slow)
+    scale = float(np.sum((VT.max(axis=1) - VT.min(axis=1)) ** 2))
     limit = 2e-14 * max(scale, np.finfo(float).tiny)
     for start in range(0, F.shape[0], block):
-        g = _Geometry(V, F[start : start + block], VT)
+        stop = start + block
+        g = _Geometry(V, F[start:stop], VT, FT[:, start:stop])
         g.start = start
         if nondegenerate and np.any(g.dbl <= limit):
             as_mesh(V, F, nondegenerate=True)  # raises, naming the first zero-area face
@@ -212,6 +231,17 @@ def _geometry(V, F, nondegenerate: bool = True) -> _Geometry:
     return next(_blocks(V, F, nondegenerate, block=F.shape[0]))
 
 
+def _face_values(V, F, values, rows: int | None = None, nondegenerate: bool = True):
+    """``values(g)`` of every block of a validated mesh: (m,) or (rows, m) float64.
+
+    ``values(g)`` returns the (m_block,) or (rows, m_block) values of the faces of block ``g``.
+    """
+    out = np.empty(F.shape[0] if rows is None else (rows, F.shape[0]))
+    for g in _blocks(V, F, nondegenerate):
+        out[..., g.start : g.start + g.m] = values(g)
+    return out
+
+
 class _CornerSums:
     """Collect per-corner values block by block, then sum them into vertices in one go.
 
@@ -220,7 +250,7 @@ class _CornerSums:
     """
 
     def __init__(self, F: np.ndarray, n: int, k: int):
-        self.FT, self.n = np.ascontiguousarray(F.T), n
+        self.FT, self.n = F.T, n  # F.T.ravel() below makes the one contiguous copy
         self.values = [np.empty((3, F.shape[0])) for _ in range(k)]
 
     def add(self, g: _Geometry, j: int, values: np.ndarray) -> None:
@@ -290,7 +320,8 @@ def face_areas(V, F) -> np.ndarray:
     >>> face_areas(V, [[0, 1, 2]])
     array([0.5])
     """
-    return 0.5 * _geometry(V, F, nondegenerate=False).dbl
+    V, F = as_mesh(V, F)
+    return _face_values(V, F, lambda g: 0.5 * g.dbl, nondegenerate=False)
 
 
 def face_normals(V, F) -> np.ndarray:
@@ -321,7 +352,8 @@ def face_normals(V, F) -> np.ndarray:
     >>> face_normals(V, [[0, 1, 2]])
     array([[0., 0., 1.]])
     """
-    return np.ascontiguousarray(_geometry(V, F).normals.T)
+    V, F = as_mesh(V, F)
+    return np.ascontiguousarray(_face_values(V, F, lambda g: g.normals, rows=3).T)
 
 
 def corner_angles(V, F) -> np.ndarray:
@@ -351,7 +383,8 @@ def corner_angles(V, F) -> np.ndarray:
     >>> np.round(np.degrees(corner_angles(V, [[0, 1, 2]])), 6)
     array([[90., 45., 45.]])
     """
-    return np.ascontiguousarray(_geometry(V, F).angles.T)
+    V, F = as_mesh(V, F)
+    return np.ascontiguousarray(_face_values(V, F, lambda g: g.angles, rows=3).T)
 
 
 def cotangent_weights(V, F) -> np.ndarray:
@@ -383,7 +416,8 @@ def cotangent_weights(V, F) -> np.ndarray:
     >>> np.round(cotangent_weights(V, [[0, 1, 2]]), 6)
     array([[0., 1., 1.]])
     """
-    return np.ascontiguousarray(_geometry(V, F).cot.T)
+    V, F = as_mesh(V, F)
+    return np.ascontiguousarray(_face_values(V, F, lambda g: g.cot, rows=3).T)
 
 
 def vertex_normals(V, F, weighting: str = "angle") -> np.ndarray:
@@ -614,7 +648,9 @@ def cotan_laplacian(V, F) -> sp.csr_matrix:
            [ 0.5, -0.5,  0. ],
            [ 0.5,  0. , -0.5]])
     """
-    return _geometry(V, F).cotan_laplacian()
+    V, F = as_mesh(V, F)
+    half_cot = _face_values(V, F, lambda g: 0.5 * g.cot, rows=3)
+    return _cotan_matrix(np.ascontiguousarray(F.T), V.shape[0], half_cot)
 
 
 def mass_matrix(V, F, kind: str = "mixed") -> sp.csr_matrix:
