@@ -14,11 +14,15 @@ from ddglib.bezier import (
     bezier_control_index,
     bezier_flat_control_points,
     bezier_hausdorff_bound,
+    bezier_mesh,
     bezier_triangle,
     bezier_triangle_derivatives,
     bezier_triangle_normal,
+    pn_triangle_control_points,
 )
 from ddglib.distances import hausdorff_distance
+from ddglib.mesh import edges
+from ddglib.shapes import icosphere
 
 T0 = np.array([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.2, 0.9, 0.0]])
 ROW = {tuple(ijk): r for r, ijk in enumerate(bezier_control_index())}
@@ -256,6 +260,159 @@ def test_bound_is_invariant_under_rigid_motion():
         np.testing.assert_allclose(
             bezier_hausdorff_bound(B @ q.T + t, kind=kind), bezier_hausdorff_bound(B, kind=kind)
         )
+
+
+# ------------------------------------------------------------------------------------------
+# rounding at the edge, meshes of patches, stacks, PN triangles
+# ------------------------------------------------------------------------------------------
+
+
+def test_bernstein_is_never_negative_on_the_edge_u_plus_v_is_one():
+    k = 24
+    i = np.arange(k + 1)
+    u, v = i / k, (k - i) / k
+    assert np.any(1.0 - u - v < 0)  # rounding does produce w = -1e-16 here
+    B = bezier_bernstein(u, v)
+    assert B.min() >= 0
+    np.testing.assert_allclose(B.sum(axis=1), 1, rtol=0, atol=1e-15)
+    # within the tolerance outside the triangle: clamped onto it
+    np.testing.assert_array_equal(bezier_bernstein(-1e-13, 0.5), bezier_bernstein(0.0, 0.5))
+
+
+def test_bezier_mesh_lattice_and_orientation():
+    B = bezier_flat_control_points(T0)
+    B[4, 2] = 0.5
+    for k in (1, 2, 5):
+        V, F, UV = bezier_mesh(B, k, return_uv=True)
+        u, v, F_ref = _lattice(k)
+        assert V.shape == ((k + 1) * (k + 2) // 2, 3) and F.shape == (k * k, 3)
+        np.testing.assert_array_equal(UV, np.column_stack([u, v]))
+        assert {tuple(f) for f in F.tolist()} == {tuple(f) for f in F_ref.tolist()}
+        np.testing.assert_allclose(V, bezier_triangle(B, u, v), rtol=0, atol=1e-15)
+        assert F.dtype == np.int64 and edges(F).shape[0] == 3 * k * (k + 1) // 2
+    V, F = bezier_mesh(bezier_flat_control_points(T0), 6)
+    n = np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]])
+    assert np.all(n[:, 2] > 0)  # counter-clockwise like the corners of T0
+    np.testing.assert_allclose(np.linalg.norm(n, axis=1).sum() / 2, 0.45, rtol=1e-13)  # area of T0
+
+
+def test_bezier_mesh_of_a_stack_and_its_convergence():
+    B = bezier_flat_control_points(T0)
+    B[[1, 4, 8], 2] += [0.3, 0.6, -0.2]
+    stack = np.stack([B, B + [2.0, 0, 0]])
+    V, F = bezier_mesh(stack, 4)
+    V1, F1 = bezier_mesh(B, 4)
+    np.testing.assert_array_equal(V[: len(V1)], V1)
+    np.testing.assert_allclose(V[len(V1) :], V1 + [2.0, 0, 0], atol=1e-15)
+    np.testing.assert_array_equal(F, np.concatenate([F1, F1 + len(V1)]))
+    # the lattice mesh approaches the patch like k^-2
+    ref = bezier_mesh(B, 64)
+    d = [hausdorff_distance(*bezier_mesh(B, k), *ref, samples=2) for k in (4, 8, 16)]
+    assert 3.0 < d[0] / d[1] < 5.0 and 3.0 < d[1] / d[2] < 5.0, d
+    V2, F2 = bezier_mesh(B[:, :2], 3)  # a planar patch gives planar vertices
+    assert V2.shape == (10, 2)
+
+
+def test_flat_control_points_and_bound_accept_stacks():
+    V, F = icosphere(1)
+    T = V[F]
+    flat = bezier_flat_control_points(T)
+    assert flat.shape == (len(F), 10, 3)
+    np.testing.assert_allclose(flat[7], bezier_flat_control_points(T[7]), rtol=0, atol=0)
+    B = pn_triangle_control_points(V, F, V)
+    for kind in ("displacement", "convex_hull"):
+        bound = bezier_hausdorff_bound(B, kind=kind)
+        loop = [bezier_hausdorff_bound(b, kind=kind) for b in B]
+        assert bound.shape == (len(F),)
+        np.testing.assert_allclose(bound, loop, rtol=1e-15, atol=0)
+        np.testing.assert_allclose(
+            bezier_hausdorff_bound(B, T=T, kind=kind), bound, rtol=1e-15, atol=1e-16
+        )
+    shifted = bezier_hausdorff_bound(B, T=T[0] + [0, 0, 1.0])  # one triangle for all patches
+    np.testing.assert_allclose(
+        shifted, [bezier_hausdorff_bound(b, T=T[0] + [0, 0, 1.0]) for b in B], rtol=1e-15
+    )
+
+
+def test_pn_triangles_interpolate_and_are_tangent_to_the_normals():
+    V, F = icosphere(1)
+    rng = np.random.default_rng(0)
+    N = V + 0.2 * rng.normal(size=V.shape)  # any normals, of any length
+    N_unit = N / np.linalg.norm(N, axis=1, keepdims=True)
+    B = pn_triangle_control_points(V, F, 3.0 * N)
+    assert B.shape == (len(F), 10, 3)
+    np.testing.assert_allclose(B, pn_triangle_control_points(V, F, N), rtol=0, atol=1e-15)
+    np.testing.assert_array_equal(B[:, [0, 6, 9]], V[F])
+    for f in (0, 17, 63):
+        for (u, v), c in zip([(0.0, 0.0), (1.0, 0.0), (0.0, 1.0)], F[f], strict=True):
+            n = bezier_triangle_normal(B[f], u, v)
+            np.testing.assert_allclose(abs(n @ N_unit[c]), 1, rtol=0, atol=1e-12)
+
+
+def test_pn_triangles_share_their_edges_and_keep_flat_faces_flat():
+    V, F = icosphere(2)
+    B = pn_triangle_control_points(V, F, V)
+    # a face and its neighbour across the edge F[0, 0] - F[0, 1]
+    a, b = F[0, 0], F[0, 1]
+    g = next(g for g in range(1, len(F)) if {a, b} <= set(F[g].tolist()))
+    t = np.linspace(0, 1, 7)
+    points = []
+    for f in (0, g):
+        bary = {F[f, 0]: (0, 0), F[f, 1]: (1, 0), F[f, 2]: (0, 1)}
+        (ua, va), (ub, vb) = bary[a], bary[b]
+        points.append(bezier_triangle(B[f], (1 - t) * ua + t * ub, (1 - t) * va + t * vb))
+    np.testing.assert_allclose(points[0], points[1], rtol=0, atol=1e-15)
+    # vertex normals equal to the face normal: the patch is the flat triangle
+    T = np.array([[0.0, 0, 0], [2, 0.3, 0], [0.4, 1.1, 0]])
+    flat = pn_triangle_control_points(T, [[0, 1, 2]], np.tile([0.0, 0, 1], (3, 1)))
+    np.testing.assert_allclose(flat[0], bezier_flat_control_points(T), rtol=0, atol=1e-15)
+
+
+def test_pn_triangles_converge_to_the_sphere_at_fourth_order():
+    h, err = [], []
+    for level in (1, 2, 3):
+        V, F = icosphere(level)
+        X, _ = bezier_mesh(pn_triangle_control_points(V, F, V), 8)
+        E = edges(F)
+        h.append(np.linalg.norm(V[E[:, 0]] - V[E[:, 1]], axis=1).mean())
+        err.append(np.abs(np.linalg.norm(X, axis=1) - 1).max())
+    order = np.polyfit(np.log(h), np.log(err), 1)[0]
+    assert 3.6 < order < 4.4, (order, err)
+
+
+def test_pn_triangles_follow_rigid_motions():
+    V, F = icosphere(1)
+    Q, _ = np.linalg.qr(np.random.default_rng(4).normal(size=(3, 3)))
+    B = pn_triangle_control_points(V, F, V)
+    B2 = pn_triangle_control_points(2.0 * V @ Q.T + [1, 2, 3], F, V @ Q.T)
+    np.testing.assert_allclose(B2, 2.0 * B @ Q.T + [1, 2, 3], rtol=0, atol=1e-13)
+
+
+def test_errors_of_stacks_meshes_and_pn_triangles():
+    B = bezier_flat_control_points(T0)
+    with pytest.raises(DDGInputError, match="one patch"):
+        bezier_triangle(np.stack([B, B]), 0.1, 0.1)
+    with pytest.raises(DDGInputError, match=r"stack \(m, 10, 3\)"):
+        bezier_hausdorff_bound(np.zeros((2, 9, 3)))
+    with pytest.raises(DDGInputError, match="NaN"):
+        bezier_mesh(np.full((2, 10, 3), np.nan), 3)
+    with pytest.raises(DDGInputError, match="holds 3 triangles for 2 patches"):
+        bezier_hausdorff_bound(np.stack([B, B]), T=np.stack([T0] * 3))
+    with pytest.raises(DDGInputError, match=r"T should have shape \(n, 3\)"):
+        bezier_hausdorff_bound(np.stack([B, B]), T=np.zeros((2, 3, 2)))
+    with pytest.raises(DDGInputError, match="k should be an integer >= 1"):
+        bezier_mesh(B, 0)
+    with pytest.raises(DDGInputError, match="return_uv should be True or False"):
+        bezier_mesh(B, 2, return_uv=None)
+    V, F = icosphere(0)
+    with pytest.raises(DDGInputError, match="N should have one row per vertex"):
+        pn_triangle_control_points(V, F, V[:5])
+    with pytest.raises(DDGInputError, match="N has 1 zero row"):
+        pn_triangle_control_points(V, F, np.vstack([V[:-1], [0, 0, 0]]))
+    with pytest.raises(DDGInputError, match="vertex index 12"):
+        pn_triangle_control_points(V, F + 1, V)
+    with pytest.raises(DDGInputError, match=r"N should have shape \(n, 3\)"):
+        pn_triangle_control_points(V, F, V[:, :2])
 
 
 # ------------------------------------------------------------------------------------------
