@@ -24,7 +24,7 @@ from functools import cached_property
 import numpy as np
 import scipy.sparse as sp
 
-from .mesh import edges
+from .mesh import _topology, edges
 from .validation import (
     DDGInputError,
     as_faces,
@@ -45,6 +45,10 @@ __all__ = [
     "cotan_laplacian",
     "mass_matrix",
     "dirichlet_energy",
+    "mean_edge_length",
+    "edge_cotan_weights",
+    "face_gradient",
+    "enclosed_volume",
 ]
 
 NORMAL_WEIGHTINGS = ("uniform", "area", "angle", "max")
@@ -749,3 +753,170 @@ def dirichlet_energy(V, F, u) -> float | np.ndarray:
     Lu = g.cotan_laplacian() @ u
     energy = -0.5 * np.sum(u * Lu, axis=0)
     return float(energy) if u.ndim == 1 else energy
+
+
+def mean_edge_length(V, F) -> float:
+    """Mean length of the (undirected, unique) edges of a mesh: the usual mesh size ``h``.
+
+    Parameters
+    ----------
+    V : (n, 3) float64
+        Vertex positions.
+    F : (m, 3) int64
+        Triangles (zero-area faces are fine).
+
+    Returns
+    -------
+    h : float
+        :math:`\\frac{1}{|E|} \\sum_{ij \\in E} \\lVert x_i - x_j \\rVert` over the edges of
+        :func:`ddglib.edges` (each edge once, however many faces share it). Units of length.
+
+    Notes
+    -----
+    The abscissa of convergence plots and the scale of perturbations and time steps
+    (``τ ∝ h²`` for explicit diffusion). The same as ``igl.avg_edge_length``.
+
+    Examples
+    --------
+    >>> round(mean_edge_length([[0, 0, 0], [1, 0, 0], [0, 1, 0]], [[0, 1, 2]]), 6)
+    1.138071
+    """
+    V, F = as_mesh(V, F)
+    E = edges(F)
+    return float(np.linalg.norm(V[E[:, 0]] - V[E[:, 1]], axis=1).mean())
+
+
+def edge_cotan_weights(V, F) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The cotan weight of every edge and the sum of the angles opposite it.
+
+    Parameters
+    ----------
+    V : (n, 3) float64
+        Vertex positions.
+    F : (m, 3) int64
+        Triangles; faces of zero area are rejected.
+
+    Returns
+    -------
+    E : (k, 2) int64
+        The edges of :func:`ddglib.edges` (sorted, ``E[:, 0] < E[:, 1]``).
+    w : (k,) float64
+        :math:`w_{ij} = \\tfrac12(\\cot\\alpha_{ij} + \\cot\\beta_{ij})`, the off-diagonal entry
+        ``L[i, j]`` of :func:`cotan_laplacian`; one term on a boundary edge. Dimensionless.
+    opposite_angle_sum : (k,) float64
+        :math:`\\alpha_{ij} + \\beta_{ij}` in radians (just :math:`\\alpha_{ij}` on a boundary
+        edge).
+
+    Notes
+    -----
+    On an interior edge :math:`\\cot\\alpha + \\cot\\beta = \\sin(\\alpha+\\beta) /
+    (\\sin\\alpha\\sin\\beta)`, so :math:`w_{ij} < 0` exactly when
+    :math:`\\alpha_{ij} + \\beta_{ij} > \\pi` (the edge is not locally Delaunay), and
+    :math:`w_{ij} = 0` when the sum is π; on a boundary edge :math:`w_{ij} < 0` when
+    :math:`\\alpha_{ij} > \\pi/2`. Negative weights are what can make a harmonic map fold.
+    Each corner adds to the edge opposite it, so an edge in three or more faces (non-manifold)
+    gets all their terms.
+
+    References
+    ----------
+    U. Pinkall and K. Polthier, "Computing discrete minimal surfaces and their conjugates",
+    Experimental Mathematics 2(1), 1993. A. I. Bobenko and B. A. Springborn, "A discrete
+    Laplace-Beltrami operator for simplicial surfaces", Discrete Comput. Geom. 38, 2007.
+
+    Examples
+    --------
+    >>> V = [[0, 0, 0], [1, 0, 0], [0, 1, 0]]
+    >>> E, w, angle_sum = edge_cotan_weights(V, [[0, 1, 2]])
+    >>> E.tolist(), np.round(w, 6), np.round(np.degrees(angle_sum), 6)
+    ([[0, 1], [0, 2], [1, 2]], array([0.5, 0.5, 0. ]), array([45., 45., 90.]))
+    """
+    V, F = as_mesh(V, F)
+    values = _face_values(V, F, lambda g: np.concatenate([0.5 * g.cot, g.angles]), rows=6)
+    t = _topology(F)
+    m, k = F.shape[0], t.E.shape[0]
+    # half-edge i*m + f runs from corner i to corner i+1, so corner i faces half-edge (i+1) % 3
+    opposite = t.he_edge.reshape(3, m)[[1, 2, 0]].ravel()
+    w = np.bincount(opposite, weights=values[:3].ravel(), minlength=k)
+    angle_sum = np.bincount(opposite, weights=values[3:].ravel(), minlength=k)
+    return t.E, w, angle_sum
+
+
+def face_gradient(V, F, u) -> np.ndarray:
+    """Gradient of a piecewise-linear function on every face, as an (m, 3) array of vectors.
+
+    Parameters
+    ----------
+    V : (n, 3) float64
+        Vertex positions.
+    F : (m, 3) int64
+        Triangles; faces of zero area are rejected.
+    u : (n,) or (n, k) float64
+        Values at the vertices (k functions at once for a 2-D array).
+
+    Returns
+    -------
+    (m, 3) float64, or (m, 3, k) for 2-D ``u``
+        Row f is the constant gradient of the linear interpolant of ``u`` on face f, a vector in
+        the plane of the face; units of ``u`` per length.
+
+    Notes
+    -----
+    ``(gradient(V, F) @ u).reshape(3, m).T``: :math:`\\nabla u|_T = \\sum_i u_i
+    \\nabla\\lambda_i` with :math:`\\nabla\\lambda_i = n_T \\times e_i / (2A_T)`, see
+    :func:`gradient`. Exact for functions linear on the face, first-order accurate otherwise.
+
+    Examples
+    --------
+    >>> V = [[0, 0, 0], [1, 0, 0], [0, 1, 0]]
+    >>> face_gradient(V, [[0, 1, 2]], [0.0, 2.0, 3.0])     # u = 2x + 3y
+    array([[2., 3., 0.]])
+    """
+    V, F = as_mesh(V, F)
+    u = as_vertex_values(u, V.shape[0], "u")
+    g = gradient(V, F) @ u  # (3m,) or (3m, k), rows x of all faces, then y, then z
+    return np.ascontiguousarray(np.swapaxes(g.reshape((3, F.shape[0]) + u.shape[1:]), 0, 1))
+
+
+def enclosed_volume(V, F) -> float:
+    """Signed volume enclosed by a closed triangle mesh (divergence theorem).
+
+    Parameters
+    ----------
+    V : (n, 3) float64
+        Vertex positions.
+    F : (m, 3) int64
+        Triangles of a *closed* surface (every edge in two faces), consistently oriented.
+
+    Returns
+    -------
+    float
+        :math:`\\mathrm{Vol} = \\tfrac16 \\sum_{T} x_0 \\cdot (x_1 \\times x_2)`, units of
+        length³. Positive for outward (counter-clockwise seen from outside) faces, negative for
+        inward ones.
+
+    Notes
+    -----
+    Each face and the origin span a tetrahedron of signed volume
+    :math:`\\tfrac16 x_0 \\cdot (x_1 \\times x_2)`; on a closed surface the tetrahedra outside
+    the solid cancel (the divergence theorem for the field x/3) and the sum is the enclosed
+    volume, whatever the origin. Several closed components add their signed volumes; handles
+    are fine. The mesh is not checked for being closed: on a surface with boundary the sum is
+    the signed volume of the cone from the origin over the surface, which changes when the
+    mesh is translated, so it is not a property of the surface.
+
+    Examples
+    --------
+    The tetrahedron of the vertex_normals example, faces outward:
+
+    >>> V = np.array([[1, 1, 1], [1, -1, -1], [-1, 1, -1], [-1, -1, 1]], dtype=float)
+    >>> F = [[0, 1, 2], [0, 2, 3], [0, 3, 1], [1, 3, 2]]
+    >>> round(enclosed_volume(V, F), 6), round(enclosed_volume(V + 5.0, F), 6)
+    (2.666667, 2.666667)
+    """
+    V, F = as_mesh(V, F)
+
+    def cones(g):
+        X = [g.at_corner(g.VT, i) for i in range(3)]
+        return _dot(X[0], _cross(X[1], X[2]))
+
+    return float(_face_values(V, F, cones, nondegenerate=False).sum() / 6.0)

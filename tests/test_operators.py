@@ -8,16 +8,20 @@ import pytest
 import scipy.sparse as sp
 
 from ddglib import DDGInputError
-from ddglib.mesh import edges, remove_unreferenced
+from ddglib.mesh import boundary_edges, edges, remove_unreferenced
 from ddglib.operators import (
     corner_angles,
     cotan_laplacian,
     cotangent_weights,
     dirichlet_energy,
+    edge_cotan_weights,
+    enclosed_volume,
     face_areas,
+    face_gradient,
     face_normals,
     gradient,
     mass_matrix,
+    mean_edge_length,
     uniform_laplacian,
     vertex_normals,
 )
@@ -411,6 +415,116 @@ def test_uniform_laplacian_matches_libigl_adjacency():
 
 
 # ------------------------------------------------------------------------------------------
+# per-edge weights, mesh size, face gradients, enclosed volume
+# ------------------------------------------------------------------------------------------
+
+
+def test_mean_edge_length_by_hand_and_libigl():
+    assert mean_edge_length(TRI_V, TRI_F) == pytest.approx((2 + np.sqrt(2)) / 3, rel=1e-15)
+    assert mean_edge_length(TET_V, TET_F) == pytest.approx(2 * np.sqrt(2), rel=1e-15)
+    for name, (V, F) in KIT.items():
+        h = mean_edge_length(V, F)
+        np.testing.assert_allclose(h, igl.avg_edge_length(V, F), rtol=1e-12, err_msg=name)
+        np.testing.assert_allclose(mean_edge_length(3.0 * V + 1.0, F), 3 * h, rtol=1e-13)
+    # an edge shared by two faces counts once
+    V2 = np.array([[0.0, 0, 0], [4, 0, 0], [0, 1, 0], [4, 1, 0]])
+    expected = (4 + 1 + 4 + 1 + 17**0.5) / 5
+    assert mean_edge_length(V2, [[0, 1, 2], [1, 3, 2]]) == pytest.approx(expected, rel=1e-15)
+    assert mean_edge_length(DEGENERATE_V, DEGENERATE_F) > 0  # zero-area faces are fine here
+
+
+def check_edge_weights(V, F, name):
+    E, w, angle_sum = edge_cotan_weights(V, F)
+    np.testing.assert_array_equal(E, edges(F))
+    L = cotan_laplacian(V, F)
+    np.testing.assert_allclose(w, np.asarray(L[E[:, 0], E[:, 1]]).ravel(), rtol=1e-13, atol=1e-13)
+    np.testing.assert_allclose(angle_sum.sum(), np.pi * F.shape[0], rtol=1e-12, err_msg=name)
+    # negative weight <=> opposite angles sum past pi (interior) or pi/2 (boundary edge)
+    n = V.shape[0]
+    B = np.sort(boundary_edges(F), axis=1)
+    on_boundary = np.isin(E[:, 0] * n + E[:, 1], B[:, 0] * n + B[:, 1])
+    limit = np.where(on_boundary, np.pi / 2, np.pi)
+    clear = np.abs(angle_sum - limit) > 1e-9
+    np.testing.assert_array_equal((w < 0)[clear], (angle_sum > limit)[clear], err_msg=name)
+    assert np.all(angle_sum < np.where(on_boundary, np.pi, 2 * np.pi)), name
+
+
+def test_edge_cotan_weights_by_hand():
+    E, w, angle_sum = edge_cotan_weights(TRI_V, TRI_F)
+    assert E.tolist() == [[0, 1], [0, 2], [1, 2]]
+    np.testing.assert_allclose(w, [0.5, 0.5, 0.0], atol=1e-15)
+    np.testing.assert_allclose(angle_sum, [np.pi / 4, np.pi / 4, np.pi / 2], rtol=1e-15)
+    # regular tetrahedron: every edge sees two 60° angles, weight cot 60° = 1/sqrt(3)
+    E, w, angle_sum = edge_cotan_weights(TET_V, TET_F)
+    np.testing.assert_allclose(w, 1 / np.sqrt(3), rtol=1e-14)
+    np.testing.assert_allclose(angle_sum, 2 * np.pi / 3, rtol=1e-14)
+    # two flat triangles over a long diagonal: the angles opposite it sum past pi
+    V = np.array([[0.0, 0, 0], [4, 0, 0], [2, 0.5, 0], [2, -0.5, 0]])
+    E, w, angle_sum = edge_cotan_weights(V, [[0, 1, 2], [1, 0, 3]])
+    diagonal = E.tolist().index([0, 1])
+    assert angle_sum[diagonal] > np.pi and w[diagonal] < 0
+
+
+@pytest.mark.parametrize("name", list(KIT))
+def test_edge_cotan_weights_on_kit_meshes(name):
+    check_edge_weights(*KIT[name], name)
+
+
+def test_edge_cotan_weights_on_real_meshes(real_mesh):
+    name, V, F = real_mesh
+    check_edge_weights(V, F, name)
+
+
+def test_face_gradient_matches_the_gradient_matrix():
+    V, F = KIT["torus"]
+    u = np.random.default_rng(3).normal(size=(V.shape[0], 2))
+    g = face_gradient(V, F, u)
+    assert g.shape == (F.shape[0], 3, 2)
+    for k in range(2):
+        np.testing.assert_array_equal(face_gradient(V, F, u[:, k]), g[:, :, k])
+        np.testing.assert_array_equal(g[:, :, k], (gradient(V, F) @ u[:, k]).reshape(3, -1).T)
+    # in the face plane; exact on linear functions
+    N = face_normals(V, F)
+    np.testing.assert_allclose(np.einsum("ij,ij->i", g[:, :, 0], N), 0, atol=1e-12)
+    a = np.array([0.3, -1.2, 2.0])
+    ga = face_gradient(V, F, V @ a)
+    np.testing.assert_allclose(ga, a - (N @ a)[:, None] * N, atol=1e-12)
+
+
+CUBE_V = np.array([[x, y, z] for x in (0, 1) for y in (0, 1) for z in (0, 1)], dtype=float)
+CUBE_F = np.array(
+    [[0, 1, 3], [0, 3, 2], [4, 6, 7], [4, 7, 5], [0, 4, 5], [0, 5, 1]]
+    + [[2, 3, 7], [2, 7, 6], [0, 2, 6], [0, 6, 4], [1, 5, 7], [1, 7, 3]]
+)
+
+
+def test_enclosed_volume_by_hand():
+    assert enclosed_volume(TET_V, TET_F) == pytest.approx(8 / 3, rel=1e-14)
+    assert enclosed_volume(TET_V, TET_F[:, ::-1]) == pytest.approx(-8 / 3, rel=1e-14)
+    for shift in ([0, 0, 0], [10.0, -3.0, 7.0]):  # closed: the origin does not matter
+        assert enclosed_volume(2.0 * CUBE_V + shift, CUBE_F) == pytest.approx(8.0, rel=1e-12)
+    # an open surface: the cone from the origin, which moves with the origin
+    Vd, Fd = disk(3)
+    assert enclosed_volume(Vd, Fd) == 0.0
+    lifted = enclosed_volume(Vd + [0, 0, 1.0], Fd)
+    assert lifted == pytest.approx(face_areas(Vd, Fd).sum() / 3, rel=1e-12)
+
+
+def test_enclosed_volume_converges_on_sphere_and_torus():
+    err = [abs(enclosed_volume(*icosphere(s, radius=1.5)) - 4.5 * np.pi) for s in (2, 3, 4)]
+    assert 3.8 < err[0] / err[1] < 4.2 and 3.8 < err[1] / err[2] < 4.2, err  # O(h^2)
+    exact = 2 * np.pi**2 * 1.0 * 0.4**2
+    err = [abs(enclosed_volume(*torus(1.0, 0.4, 2 * k, k)) - exact) for k in (16, 32, 64)]
+    assert 3.8 < err[0] / err[1] < 4.2 and 3.8 < err[1] / err[2] < 4.2, err
+    assert err[-1] < 3e-3 * exact
+    Q = random_rotation(5)
+    V, F = icosphere(2)
+    np.testing.assert_allclose(
+        enclosed_volume(2.0 * V @ Q.T + [1, 2, 3], F), 8 * enclosed_volume(V, F), rtol=1e-12
+    )
+
+
+# ------------------------------------------------------------------------------------------
 # errors
 # ------------------------------------------------------------------------------------------
 
@@ -428,6 +542,8 @@ DEGENERATE_F = np.array([[0, 1, 2], [0, 1, 3]])
         gradient,
         cotan_laplacian,
         mass_matrix,
+        edge_cotan_weights,
+        lambda V, F: face_gradient(V, F, np.zeros(len(V))),
     ],
 )
 def test_zero_area_faces_are_refused(fn):
@@ -450,6 +566,9 @@ ALL_VF = [
     gradient,
     cotan_laplacian,
     mass_matrix,
+    mean_edge_length,
+    edge_cotan_weights,
+    enclosed_volume,
 ]
 
 
@@ -492,10 +611,13 @@ def test_bad_uniform_laplacian_arguments():
 
 
 def test_bad_dirichlet_values():
-    with pytest.raises(DDGInputError, match="u should have one row per vertex"):
-        dirichlet_energy(TRI_V, TRI_F, [0.0, 1.0])
-    with pytest.raises(DDGInputError, match="u has NaN"):
-        dirichlet_energy(TRI_V, TRI_F, [0.0, np.nan, 1.0])
+    for fn in (dirichlet_energy, face_gradient):
+        with pytest.raises(DDGInputError, match="u should have one row per vertex"):
+            fn(TRI_V, TRI_F, [0.0, 1.0])
+        with pytest.raises(DDGInputError, match="u has NaN"):
+            fn(TRI_V, TRI_F, [0.0, np.nan, 1.0])
+    with pytest.raises(DDGInputError, match=r"F should have shape \(m, 3\)"):
+        face_gradient(TRI_V, [[0, 1]], [0.0, 1.0, 2.0])
 
 
 def test_cancelling_face_normals():
