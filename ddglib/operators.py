@@ -632,9 +632,13 @@ def cotan_laplacian(V, F) -> sp.csr_matrix:
     Laplace-Beltrami operator :math:`M^{-1}L`. Dimensionless (invariant under scaling of V), and
     :math:`-u^\\top L u = \\int \\lVert\\nabla u\\rVert^2 dA \\ge 0` for the piecewise-linear
     interpolant, hence negative semi-definite. At the boundary it encodes natural (zero Neumann)
-    conditions. Applied to the positions, :math:`L V = -2\\nabla_V \\text{Area}` (the cotan formula
-    is the area gradient), and :math:`M^{-1} L V \\approx -2 H n`. Off-diagonal weights are
-    negative across edges whose opposite angles sum to more than π (non-Delaunay edges).
+    conditions. Applied to the positions it is the area gradient (the cotan formula):
+    :math:`\\nabla_V \\text{Area} = -L V` exactly, and
+    :math:`-\\tfrac12 (L V)_i \\approx H n\\, A_i` is the integrated mean curvature normal of the
+    cell of vertex i, so
+    :math:`M^{-1} L V \\approx \\Delta x = -2 H n`. Off-diagonal weights are negative across edges
+    whose opposite angles sum to more than π (non-Delaunay edges); :func:`edge_cotan_weights`
+    lists them per edge.
 
     References
     ----------

@@ -419,6 +419,26 @@ def test_uniform_laplacian_matches_libigl_adjacency():
 # ------------------------------------------------------------------------------------------
 
 
+def test_area_gradient_is_minus_L_V():
+    """Finite differences of the total area: grad Area = -L V (not -L V / 2, not -2 L V)."""
+    V, F = icosphere(1)
+    V = V * [1.0, 0.8, 1.3] + 0.05 * np.random.default_rng(2).normal(size=V.shape)
+    eps = 1e-6
+    grad = np.zeros_like(V)
+    for i in range(V.shape[0]):  # a check by finite differences, coordinate by coordinate
+        for k in range(3):
+            d = np.zeros_like(V)
+            d[i, k] = eps
+            grad[i, k] = (face_areas(V + d, F).sum() - face_areas(V - d, F).sum()) / (2 * eps)
+    LV = cotan_laplacian(V, F) @ V
+    np.testing.assert_allclose(grad, -LV, rtol=0, atol=1e-8)
+    # -1/2 L V is the integrated mean curvature normal: H n A_i = A_i / r outward on a sphere
+    Vs, Fs = icosphere(4, radius=2.0)
+    Hn_int = -0.5 * (cotan_laplacian(Vs, Fs) @ Vs)
+    A = mass_matrix(Vs, Fs).diagonal()
+    np.testing.assert_allclose(Hn_int, (A / 2.0)[:, None] * Vs / 2.0, rtol=0, atol=2e-3 * A.max())
+
+
 def test_mean_edge_length_by_hand_and_libigl():
     assert mean_edge_length(TRI_V, TRI_F) == pytest.approx((2 + np.sqrt(2)) / 3, rel=1e-15)
     assert mean_edge_length(TET_V, TET_F) == pytest.approx(2 * np.sqrt(2), rel=1e-15)
