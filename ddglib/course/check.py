@@ -305,8 +305,12 @@ def check_assignment(course: Course, assignment: str, workdir: Path) -> list[Che
 
 
 def glue_error(log: str) -> str:
+    """nbgrader's first error lines, or the end of the child's output when it logged none."""
     lines = [ln.split("]", 1)[-1].strip() for ln in log.splitlines() if "[ERROR" in ln]
-    return "; ".join(lines[:3])
+    if lines:
+        return "; ".join(lines[:3])
+    tail = [ln.strip() for ln in log.splitlines() if ln.strip()][-4:]
+    return " | ".join(tail)
 
 
 def run_checks(
