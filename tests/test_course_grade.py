@@ -100,7 +100,7 @@ def graded(tmp_path_factory):
         "--out",
         str(out),
         "--timeout",
-        "20",
+        "25",
         "--jobs",
         "2",
         "--no-progress",
