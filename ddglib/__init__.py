@@ -44,5 +44,6 @@ from .parametrization import *  # noqa: F401,F403
 from .distances import *  # noqa: F401,F403
 from .bezier import *  # noqa: F401,F403
 from .quality import *  # noqa: F401,F403
+from .smoothing import *  # noqa: F401,F403
 
 __version__ = "0.1.0"
