@@ -799,8 +799,13 @@ def genus_surface(
 PERTURB_DISTRIBUTIONS = ("ball", "normal", "box")
 
 
-def _vertex_directions(N, n: int, d: int, name: str) -> np.ndarray:
-    """Validate (n, d) direction vectors and return them normalized; refuse zero rows."""
+def _vertex_directions(N, n: int, d: int, name: str, shared: bool = False) -> np.ndarray:
+    """Validate (n, d) direction vectors and return them normalized; refuse zero rows.
+
+    With ``shared``, a single (d,) vector is accepted and used for every vertex.
+    """
+    if shared and np.ndim(N) == 1:
+        N = np.broadcast_to(np.asarray(N), (n, np.size(N)))
     N = as_vertices(N, name, dim=d)
     if N.shape[0] != n:
         raise DDGInputError(
@@ -866,10 +871,11 @@ def perturb(
         ``[-amount, amount]`` (axis-aligned; not combined with ``tangent_to`` or ``along``).
     fixed : (n,) bool or (k,) int, optional
         Vertices that stay where they are, e.g. ``boundary_vertex_mask(F, len(V))``.
-    tangent_to : (n, d) float64, optional
-        Normals: offsets lie in the plane perpendicular to each (the tangent plane), so a flat
-        mesh stays flat and a sphere is only slid along itself (to first order).
-    along : (n, d) float64, optional
+    tangent_to : (n, d) or (d,) float64, optional
+        Normals (one per vertex, or one for all): offsets lie in the plane perpendicular to each
+        (the tangent plane), so a flat mesh stays flat and a sphere is only slid along itself
+        (to first order).
+    along : (n, d) or (d,) float64, optional
         Directions: offsets are multiples of each (noise along the normals).
     project : callable, optional
         ``project(X) -> (n, d)`` applied to the moved positions, e.g. back onto a sphere with
@@ -893,7 +899,7 @@ def perturb(
     Examples
     --------
     >>> V = np.array([[0.0, 0, 0], [1, 0, 0], [0, 1, 0]])
-    >>> W = perturb(V, 0.1, fixed=[0], tangent_to=[[0, 0, 1]] * 3)
+    >>> W = perturb(V, 0.1, fixed=[0], tangent_to=[0, 0, 1])      # slide in the plane z = 0
     >>> bool((W[0] == V[0]).all()), bool((W[:, 2] == 0).all())
     (True, True)
     >>> bool(np.linalg.norm(W - V, axis=1).max() <= 0.1)
@@ -921,14 +927,14 @@ def perturb(
         offset = amount * rng.uniform(-1.0, 1.0, size=(n, d))
     else:
         if along is not None:
-            D = _vertex_directions(along, n, d, "along")
+            D = _vertex_directions(along, n, d, "along", shared=True)
             g = rng.standard_normal((n, 1))
             k = 1
         else:
             g = rng.standard_normal((n, d))
             k = d
             if tangent_to is not None:
-                N = _vertex_directions(tangent_to, n, d, "tangent_to")
+                N = _vertex_directions(tangent_to, n, d, "tangent_to", shared=True)
                 g -= np.einsum("ij,ij->i", g, N)[:, None] * N  # a Gaussian in the tangent plane
                 k = d - 1
         if distribution == "ball":

@@ -457,6 +457,9 @@ def test_perturb_in_the_tangent_plane_and_along_normals():
     Vd, _ = disk(6)
     Wd = perturb(Vd, 0.05, seed=4, tangent_to=np.tile([0.0, 0.0, 5.0], (len(Vd), 1)))
     assert np.all(Wd[:, 2] == 0)
+    np.testing.assert_array_equal(perturb(Vd, 0.05, seed=4, tangent_to=[0, 0, 1]), Wd)  # shared
+    Z = perturb(Vd, 0.05, seed=4, along=[0, 0, 1])
+    assert np.all(Z[:, :2] == Vd[:, :2]) and np.abs(Z[:, 2]).max() > 0
     A = perturb(V, 0.02, seed=5, along=V, distribution="normal")
     np.testing.assert_allclose(np.cross(A - V, V), 0, atol=1e-15)
     assert np.abs(np.linalg.norm(A, axis=1) - 1).max() > 0.02  # Gaussian: some beyond 1 std
@@ -510,6 +513,8 @@ def test_perturb_seeds_planar_points_and_input_unchanged():
         ({"distribution": "box", "tangent_to": np.ones((12, 3))}, "axis-aligned"),
         ({"tangent_to": np.ones((11, 3))}, r"tangent_to should have one row per vertex"),
         ({"tangent_to": np.ones((12, 2))}, r"tangent_to should have shape \(n, 3\)"),
+        ({"tangent_to": [0, 1]}, r"tangent_to should have shape \(n, 3\)"),
+        ({"along": [0, 0, 0]}, "along has 12 zero row"),
         ({"along": np.zeros((12, 3))}, "along has 12 zero row"),
         ({"fixed": np.ones(11, dtype=bool)}, "boolean mask of shape"),
         ({"fixed": [0, 12]}, "fixed holds vertex index 12"),
