@@ -15,3 +15,19 @@ for key, value in {
     "MPLBACKEND": "Agg",
 }.items():
     os.environ.setdefault(key, value)
+
+_START_DIR = os.getcwd()
+
+
+def pytest_runtest_teardown(item, nextitem):
+    """A test that leaves the process in another folder breaks every later one that starts a
+    kernel (its working folder may be a deleted temporary one): put it back and say which."""
+    try:
+        here = os.getcwd()
+    except FileNotFoundError:
+        here = None
+    if here != _START_DIR:
+        os.chdir(_START_DIR)
+        import warnings
+
+        warnings.warn(f"{item.nodeid} left the working folder at {here!r}; restored", stacklevel=1)
