@@ -62,10 +62,36 @@ def _parser() -> argparse.ArgumentParser:
         help="wall-clock limit for one student (default: from the cell timeout and cell count)",
     )
     g.add_argument(
-        "--jobs", type=int, default=1, metavar="N", help="students graded at once (default 1)"
+        "--jobs",
+        type=int,
+        default=None,
+        metavar="N",
+        help="students graded at once (default: one per CPU core)",
     )
     g.add_argument(
         "--keep-work", action="store_true", help="keep each student's temporary course folder"
+    )
+    g.add_argument(
+        "--force",
+        action="store_true",
+        help="grade every student again, even those already graded with the same files",
+    )
+    g.add_argument(
+        "--no-sandbox",
+        action="store_true",
+        help="run student code without bubblewrap (resource limits still apply)",
+    )
+    g.add_argument(
+        "--no-regrade",
+        action="store_true",
+        help="skip the integrity regrade (nbgrader's in-notebook scores only; gameable)",
+    )
+    g.add_argument(
+        "--memory-limit",
+        type=int,
+        default=None,
+        metavar="MB",
+        help="memory limit of each process running student code (default 2048)",
     )
     g.add_argument(
         "--no-progress", action="store_true", help="print one line per student instead of a bar"
@@ -95,7 +121,11 @@ def _release(course: Course, args) -> int:
 
 def _grade(course: Course, args) -> int:
     from .grade import grade_class
+    from .sandbox import Limits
 
+    limits = Limits()
+    if args.memory_limit is not None:
+        limits = Limits(**{**limits.to_dict(), "memory_bytes": int(args.memory_limit) * 1024**2})
     results = grade_class(
         course,
         args.assignment,
@@ -103,9 +133,13 @@ def _grade(course: Course, args) -> int:
         Path(args.out),
         cell_timeout=args.timeout,
         student_time_limit=args.student_timeout,
-        workers=max(1, args.jobs),
+        workers=None if args.jobs is None else max(1, args.jobs),
         keep_work=args.keep_work,
         progress=False if args.no_progress else None,
+        sandbox=False if args.no_sandbox else None,
+        regrade=not args.no_regrade,
+        limits=limits,
+        force=args.force,
     )
     width = max([len(r.student_id) for r in results] + [7])
     print(f"\n{'student':<{width}}  {'score':>13}  status")
@@ -113,11 +147,16 @@ def _grade(course: Course, args) -> int:
         print(
             f"{r.student_id:<{width}}  {r.score:>6g} / {r.max_score:<4g}  {r.status}"
             + (f"  ({r.message})" if r.message else "")
+            + (f"  FLAGGED: {r.flag}" if r.flag else "")
+            + ("  [kept from the last run]" if r.reused else "")
         )
     counts = {}
     for r in results:
         counts[r.status] = counts.get(r.status, 0) + 1
     summary = ", ".join(f"{n} {s}" for s, n in sorted(counts.items()))
+    flagged = sum(1 for r in results if r.flag)
+    if flagged:
+        summary += f"; {flagged} flagged by the integrity regrade (see the flag column)"
     print(
         f"\n{len(results)} submissions: {summary}. Grades: {Path(args.out) / 'grades.csv'}; "
         f"feedback for the students: {Path(args.out) / 'feedback'}/<student_id>/"
@@ -182,6 +221,9 @@ def main(argv: list[str] | None = None) -> int:
     except CourseError as err:
         print(f"ddg-course {args.command}: error: {err}", file=sys.stderr)
         return EXIT_USAGE
+    except KeyboardInterrupt:
+        print(f"ddg-course {args.command}: interrupted", file=sys.stderr)
+        return 130
 
 
 if __name__ == "__main__":

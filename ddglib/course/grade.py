@@ -1,10 +1,14 @@
-"""``ddg-course grade``: autograde a class, one student at a time, each in an isolated course.
+"""``ddg-course grade``: autograde a class in parallel, each student in an isolated course.
 
 For every student, :func:`grade_student` (a plain function of a picklable :class:`StudentJob`, so
 that a process pool can run it) builds a temporary nbgrader course holding a copy of the
 assignment's source and release, that one submission and its own gradebook, and runs autograde
-and feedback there in a child process with a wall-clock limit. The main process then merges the
-student's results into the output folder, which is itself an nbgrader course::
+there in a child process with a wall-clock limit, the notebook's kernel in the sandbox
+(:mod:`.sandbox`, :mod:`.kernel`). At the same time the integrity regrade (:mod:`.regrade`) runs
+the student's code again in a sandboxed worker and checks every test cell outside the student's
+process; :mod:`.integrity` keeps the lower score of each cell and flags disagreements, and
+feedback is generated after that. The main process merges each student's results into the output
+folder, which is itself an nbgrader course, as they arrive (``--jobs`` students at a time)::
 
     OUT/grades.csv                       one row per (student, assignment)
     OUT/tests.csv                        one row per graded cell
@@ -13,26 +17,37 @@ student's results into the output folder, which is itself an nbgrader course::
     OUT/submitted/, OUT/autograded/      instructor only (autograded notebooks hold hidden tests)
     OUT/source/, OUT/release/, OUT/nbgrader_config.py, OUT/logs/
 
-One broken submission never stops the others: its row says what went wrong.
+One broken submission never stops the others: its row says what went wrong, and a kernel that
+dies costs only the cells it could not run (the regrade scores those). ``OUT/logs/state-*.json``
+(:mod:`.state`) lets a second run skip the students already graded with the same inputs.
 """
 
 from __future__ import annotations
 
 import csv
+import hashlib
 import html
 import os
 import shutil
+import signal
 import sys
 import tempfile
+import threading
 import time
+import warnings
 from collections.abc import Callable, Iterable
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
+from . import integrity
 from . import nbgrader_glue as glue
 from . import notebooks as nbs
+from . import regrade as rg
+from . import sandbox as sb
+from .kernel import KERNEL_STATUS_FILE, course_config_lines
 from .layout import Course, CourseError
 from .release import prepare_template
+from .state import GradingState, files_fingerprint, settings_fingerprint
 from .submissions import Found, discover
 
 __all__ = [
@@ -55,15 +70,32 @@ GRADES_COLUMNS = [
     "needs_manual_grading",
     "status",
     "message",
+    "notebook_auto_score",
+    "regrade_auto_score",
+    "flag",
 ]
-TESTS_COLUMNS = ["student_id", "assignment", "notebook", "grade_id", "kind", "score", "max_score"]
+TESTS_COLUMNS = [
+    "student_id",
+    "assignment",
+    "notebook",
+    "grade_id",
+    "kind",
+    "score",
+    "max_score",
+    "notebook_score",
+    "regrade_score",
+    "regrade_status",
+    "flag",
+    "regrade_message",
+]
 
 # status values of a row of grades.csv
 GRADED = "graded"  # autograded; written answers may still await manual grading
 MISSING = "missing"  # no notebook of the assignment in the student's folder
 INVALID = "invalid"  # a notebook that is not a readable notebook, or a folder name that is no id
 TIMEOUT = "timeout"  # grading took longer than the student's time limit and was stopped
-FAILED = "failed"  # nbgrader could not grade the submission (e.g. the kernel died)
+FAILED = "failed"  # nbgrader could not grade the submission (the regrade scored it)
+KERNEL_DIED = "kernel-died"  # the kernel died (os._exit, a crash, a limit): later cells regraded
 
 
 @dataclass
@@ -81,6 +113,9 @@ class StudentJob:
     cell_timeout: int | None = None
     notes: list[str] = field(default_factory=list)
     secret_hidden: list[str] = field(default_factory=list)
+    sandbox: dict | None = None  # {"use_bwrap": bool, "limits": {...}, "exclude": [...]}
+    regrade: dict | None = None  # {"plan": AssignmentPlan, "files": WorkerFiles}
+    box_root: str = ""
 
 
 @dataclass
@@ -98,14 +133,44 @@ class StudentResult:
     seconds: float = 0.0
     cells: list[dict] = field(default_factory=list)
     course_dir: str = ""
+    notebook_auto_score: float | None = None
+    regrade_auto_score: float | None = None
+    flag: str = ""
+    in_gradebook: bool = False  # the student's temporary gradebook holds the submission
+    reused: bool = False  # kept from an earlier run with the same inputs
 
     def row(self) -> dict:
         d = asdict(self)
         out = {k: d[k] for k in GRADES_COLUMNS}
         for k in ("score", "max_score", "auto_score", "auto_max_score", "manual_max_score"):
             out[k] = f"{float(out[k]):g}"
+        for k in ("notebook_auto_score", "regrade_auto_score"):
+            out[k] = "" if out[k] is None else f"{float(out[k]):g}"
         out["needs_manual_grading"] = "yes" if self.needs_manual_grading else "no"
         return out
+
+    @classmethod
+    def from_row(cls, row: dict) -> StudentResult:
+        def num(k):
+            v = row.get(k, "")
+            return float(v) if v not in ("", None) else None
+
+        return cls(
+            student_id=row["student_id"],
+            assignment=row["assignment"],
+            status=row.get("status", ""),
+            score=num("score") or 0.0,
+            max_score=num("max_score") or 0.0,
+            auto_score=num("auto_score") or 0.0,
+            auto_max_score=num("auto_max_score") or 0.0,
+            manual_max_score=num("manual_max_score") or 0.0,
+            needs_manual_grading=row.get("needs_manual_grading") == "yes",
+            message=row.get("message", ""),
+            notebook_auto_score=num("notebook_auto_score"),
+            regrade_auto_score=num("regrade_auto_score"),
+            flag=row.get("flag", ""),
+            reused=True,
+        )
 
 
 # ---------------------------------------------------------------------------------------------
@@ -188,26 +253,65 @@ def grade_student(job: StudentJob) -> StudentResult:
         status = INVALID if job.files else MISSING
         return done(status, "nothing to grade")
 
-    run = glue.run_isolated(course_dir, job.assignment, time_limit=job.time_limit)
+    status_file = course_dir / KERNEL_STATUS_FILE
+    if job.sandbox is not None:
+        box = Path(job.box_root) / hashlib.sha256(job.student_id.encode()).hexdigest()[:10]
+        shutil.rmtree(box, ignore_errors=True)
+        box.mkdir(parents=True)
+        lines = course_config_lines(
+            box,
+            status_file,
+            limits=sb.Limits.from_dict(job.sandbox.get("limits")),
+            use_bwrap=bool(job.sandbox.get("use_bwrap")),
+            exclude=[Path(p) for p in job.sandbox.get("exclude", [])],
+        )
+        with (course_dir / glue.CONFIG_NAME).open("a", encoding="utf-8") as fh:
+            fh.write("\n".join(lines) + "\n")
+    regrading = _Regrade(job, dest, course_dir) if job.regrade is not None else None
+    run = glue.run_isolated(
+        course_dir, job.assignment, time_limit=job.time_limit, make_feedback=False
+    )
     (course_dir / "grading-output.log").write_text(run.log, encoding="utf-8")
+    regraded = regrading.result() if regrading is not None else None
+    scores = glue.read_scores(course_dir / "gradebook.db", job.assignment, [job.student_id])
+    autograded = course_dir / "autograded" / job.student_id / job.assignment
+    graded = not run.timed_out and job.student_id in scores and autograded.is_dir()
+    cells = scores.get(job.student_id, []) if graded else []
+    nb_auto = {(c.notebook, c.grade_id): c.score for c in cells if c.kind == "auto"}
+    deaths = integrity.read_kernel_status(status_file) if graded else {}
+    combined = integrity.combine(
+        _auto_cells(template, job.assignment), nb_auto if graded else None, regraded, deaths
+    )
+    notes += combined.notes
+    res.flag = combined.flag_text()
+    res.notebook_auto_score = combined.notebook_score() if graded else None
+    res.regrade_auto_score = combined.regrade_score()
+    regrade_ran = regraded is not None and combined.regrade_score() is not None
+    if graded or regrade_ran:
+        res.in_gradebook = integrity.apply_to_gradebook(
+            course_dir / "gradebook.db", job.assignment, job.student_id, combined
+        )
+    res.cells = _cell_rows(combined, cells, template, job.assignment, graded)
+    res.auto_score = combined.score()
+    res.score = res.auto_score + sum(c["score"] for c in res.cells if c["kind"] == "manual")
+    res.needs_manual_grading = any(c["needs_manual_grade"] for c in res.cells)
+    by_regrade = " (the regrade scored what it could)" if regrade_ran else ""
     if run.timed_out:
         return done(
             TIMEOUT,
             f"grading took longer than {job.time_limit:g} s and was stopped "
-            f"(a cell that never finishes even after the cell timeout?)",
+            f"(a cell that never finishes even after the cell timeout?){by_regrade}",
         )
-    scores = glue.read_scores(course_dir / "gradebook.db", job.assignment, [job.student_id])
-    autograded = course_dir / "autograded" / job.student_id / job.assignment
-    if job.student_id not in scores or not autograded.is_dir():
+    if not graded:
         why = _errors_in_log(run.log) or f"nbgrader exited with status {run.returncode}"
-        return done(FAILED, f"nbgrader could not grade the submission: {why}")
-    cells = scores[job.student_id]
-    res.cells = [asdict(c) for c in cells]
-    res.auto_score = sum(c.score for c in cells if c.kind == "auto")
-    res.score = sum(c.score for c in cells)
-    res.needs_manual_grading = any(c.needs_manual_grade for c in cells)
+        return done(FAILED, f"nbgrader could not grade the submission: {why}{by_regrade}")
+    for path in sorted(autograded.glob("*.ipynb")):
+        integrity.annotate_notebook(path, combined)
     fb = course_dir / "feedback" / job.student_id / job.assignment
-    if not run.feedback_ok or not fb.is_dir():
+    fb_ok = glue.feedback(
+        course_dir, job.assignment, job.student_id, logfile=course_dir / "feedback.log"
+    )
+    if not fb_ok or not fb.is_dir():
         notes.append("feedback could not be generated")
     else:
         for page in fb.glob("*.html"):
@@ -216,7 +320,107 @@ def grade_student(job: StudentJob) -> StudentResult:
             if leaked:
                 page.unlink()
                 notes.append(f"feedback {page.name} withheld: it showed hidden test code")
+    if deaths:
+        parts = []
+        for nb_name, d in deaths.items():
+            where = d.get("grade_id") or f"cell {d.get('cell_index')}"
+            later = [c for c in combined.cells if c.notebook == nb_name and c.source == "regrade"]
+            parts.append(
+                f"{d.get('description', 'the kernel died')} in {where} of {nb_name}.ipynb"
+                + (f"; the regrade scored the {len(later)} test cells after it" if later else "")
+            )
+        return done(KERNEL_DIED, "; ".join(parts))
     return done(GRADED)
+
+
+class _Regrade:
+    """The integrity regrade of one submission, run in a thread while nbgrader autogrades."""
+
+    def __init__(self, job: StudentJob, submitted: Path, course_dir: Path):
+        self._out: list = []
+        self._thread = threading.Thread(
+            target=self._run, args=(job, submitted, course_dir), daemon=True
+        )
+        self._thread.start()
+
+    def _run(self, job, submitted, course_dir):
+        plan, files = job.regrade["plan"], job.regrade["files"]
+        sandbox = job.sandbox or {}
+        books = {
+            name: submitted / f"{name}.ipynb"
+            for name in job.notebook_names
+            if (submitted / f"{name}.ipynb").exists()
+        }
+        try:
+            self._out.append(
+                rg.regrade(
+                    plan,
+                    files,
+                    books,
+                    Path(course_dir) / "regrade",
+                    use_bwrap=bool(sandbox.get("use_bwrap")),
+                    limits=sb.Limits.from_dict(sandbox.get("limits")),
+                    exclude=[Path(p) for p in sandbox.get("exclude", [])],
+                    time_limit=job.time_limit,
+                )
+            )
+        except Exception as err:  # the regrade's own failure: nbgrader's scores stand
+            self._out.append(
+                rg.RegradeResult(notes=[f"the regrade failed: {type(err).__name__}: {err}"])
+            )
+
+    def result(self) -> rg.RegradeResult | None:
+        self._thread.join()
+        return self._out[0] if self._out else None
+
+
+def _auto_cells(template: Path, assignment: str) -> dict[tuple[str, str], float]:
+    """(notebook, grade_id) -> points of every automatically graded cell of the release."""
+    out = {}
+    for path in sorted((template / "release" / assignment).glob("*.ipynb")):
+        for cell in nbs.graded_cells(nbs.read(path)):
+            meta = nbs.nbgrader_meta(cell)
+            if meta.get("grade") and cell.cell_type == "code":
+                out[(path.stem, meta["grade_id"])] = float(meta.get("points", 0))
+    return out
+
+
+def _cell_rows(combined, cells, template: Path, assignment: str, graded: bool) -> list[dict]:
+    """One dict per graded cell for tests.csv: decided scores and where they came from."""
+    rows = []
+    for v in combined.cells:
+        rows.append(
+            {
+                "notebook": v.notebook,
+                "grade_id": v.grade_id,
+                "kind": "auto",
+                "score": v.score,
+                "max_score": v.max_score,
+                "needs_manual_grade": False,
+                "notebook_score": v.notebook_score,
+                "regrade_score": v.regrade_score,
+                "regrade_status": v.regrade_status,
+                "flag": "yes" if v.flag else "",
+                "regrade_message": v.message if v.regrade_status == "fail" else "",
+            }
+        )
+    manual = [asdict(c) for c in cells if c.kind == "manual"]
+    if not graded:
+        for path in sorted((template / "release" / assignment).glob("*.ipynb")):
+            for cell in nbs.graded_cells(nbs.read(path)):
+                meta = nbs.nbgrader_meta(cell)
+                if meta.get("grade") and cell.cell_type != "code":
+                    manual.append(
+                        {
+                            "notebook": path.stem,
+                            "grade_id": meta["grade_id"],
+                            "kind": "manual",
+                            "score": 0.0,
+                            "max_score": float(meta.get("points", 0)),
+                            "needs_manual_grade": True,
+                        }
+                    )
+    return rows + manual
 
 
 # ---------------------------------------------------------------------------------------------
@@ -224,20 +428,50 @@ def grade_student(job: StudentJob) -> StudentResult:
 # ---------------------------------------------------------------------------------------------
 
 
+def _die_with_parent() -> None:
+    """Linux: this process gets SIGKILL when its parent dies (no orphaned graders)."""
+    if not sys.platform.startswith("linux"):
+        return
+    try:
+        import ctypes
+
+        libc = ctypes.CDLL(None, use_errno=True)
+        libc.prctl(1, int(signal.SIGKILL), 0, 0, 0)  # PR_SET_PDEATHSIG
+    except (OSError, AttributeError):
+        pass
+
+
+def _pool_worker_init() -> None:
+    _die_with_parent()
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is handled by the main process
+    warnings.filterwarnings("ignore", message=".*not in session.*")  # nbgrader's SQLAlchemy use
+
+
 def run_jobs(
     jobs: list[StudentJob], worker: Callable[[StudentJob], StudentResult], n_workers: int = 1
 ):
-    """Yield ``worker(job)`` for each job as it completes (a process pool if n_workers > 1)."""
+    """Yield ``worker(job)`` for each job as it completes (a process pool if n_workers > 1).
+
+    Interrupting the caller (Ctrl-C) stops the pool's workers, and with them the nbgrader
+    processes and sandboxes they started.
+    """
     if n_workers <= 1 or len(jobs) <= 1:
         for job in jobs:
             yield worker(job)
         return
     from concurrent.futures import ProcessPoolExecutor, as_completed
 
-    with ProcessPoolExecutor(max_workers=n_workers) as pool:
+    pool = ProcessPoolExecutor(max_workers=n_workers, initializer=_pool_worker_init)
+    try:
         futures = [pool.submit(worker, job) for job in jobs]
         for fut in as_completed(futures):
             yield fut.result()
+    except BaseException:
+        for proc in list(getattr(pool, "_processes", {}).values()):
+            proc.terminate()
+        pool.shutdown(wait=False, cancel_futures=True)
+        raise
+    pool.shutdown(wait=True)
 
 
 def _write_csv(path: Path, columns: list[str], rows: Iterable[dict]) -> None:
@@ -295,8 +529,10 @@ class _Output:
             for name in ("grading-output.log",):
                 if (work / name).exists():
                     shutil.copy2(work / name, self.out / "logs" / f"{sid}.{a}.log")
-        if res.status == GRADED:
-            glue.merge_submission(work / "gradebook.db", self.out / "gradebook.db", a, sid)
+        if res.in_gradebook and work is not None:
+            with warnings.catch_warnings():  # nbgrader's own SQLAlchemy usage warns on merge
+                warnings.filterwarnings("ignore", message=".*not in session.*")
+                glue.merge_submission(work / "gradebook.db", self.out / "gradebook.db", a, sid)
         fb = self.out / "feedback" / sid / a
         if res.status != GRADED or not any(fb.glob("*.html")):
             fb.mkdir(parents=True, exist_ok=True)
@@ -322,6 +558,11 @@ class _Output:
                     "kind": c["kind"],
                     "score": f"{c['score']:g}",
                     "max_score": f"{c['max_score']:g}",
+                    "notebook_score": _num(c.get("notebook_score")),
+                    "regrade_score": _num(c.get("regrade_score")),
+                    "regrade_status": c.get("regrade_status", ""),
+                    "flag": c.get("flag", ""),
+                    "regrade_message": c.get("regrade_message", ""),
                 }
             )
         self.tests.sort(key=lambda r: (r["assignment"], r["student_id"], r["notebook"]))
@@ -329,7 +570,24 @@ class _Output:
         _write_csv(self.out / "tests.csv", TESTS_COLUMNS, self.tests)
 
 
+def _num(x) -> str:
+    return "" if x is None else f"{float(x):g}"
+
+
 def _problem_page(res: StudentResult, notebook: str) -> str:
+    rows = [c for c in res.cells if c.get("notebook") == notebook and c.get("kind") == "auto"]
+    table = ""
+    if any(c.get("regrade_score") is not None for c in rows):
+        items = "".join(
+            f"<li>{html.escape(c['grade_id'])}: {c['score']:g} of {c['max_score']:g}"
+            + (f" &mdash; {html.escape(c['regrade_message'])}" if c.get("regrade_message") else "")
+            + "</li>\n"
+            for c in rows
+        )
+        table = (
+            "<p>Your functions were run again in a fresh process and the tests checked there "
+            f"(the integrity regrade):</p>\n<ul>\n{items}</ul>\n"
+        )
     text = {
         MISSING: "No notebook of this assignment was found in your submission.",
         INVALID: "Your submission could not be graded.",
@@ -341,7 +599,7 @@ def _problem_page(res: StudentResult, notebook: str) -> str:
         f"{html.escape(res.assignment)}: {html.escape(notebook)}</title></head><body>\n"
         f"<h1>{html.escape(res.assignment)} &mdash; {html.escape(notebook)}.ipynb</h1>\n"
         f"<p>{html.escape(text)}</p>\n<p>Details: {html.escape(res.message or 'none')}</p>\n"
-        f"<p>Score: {res.score:g} / {res.max_score:g}</p>\n</body></html>\n"
+        f"{table}<p>Score: {res.score:g} / {res.max_score:g}</p>\n</body></html>\n"
     )
 
 
@@ -361,12 +619,21 @@ def grade_class(
     *,
     cell_timeout: int | None = None,
     student_time_limit: float | None = None,
-    workers: int = 1,
+    workers: int | None = None,
     keep_work: bool = False,
     progress: bool | None = None,
     log: Callable[[str], None] = print,
+    sandbox: bool | None = None,
+    regrade: bool = True,
+    limits: sb.Limits | None = None,
+    force: bool = False,
 ) -> list[StudentResult]:
     """Grade every submission of ``assignment`` in ``submissions`` into ``out`` (see the module).
+
+    ``workers`` students are graded at once (default: one per CPU core). ``sandbox`` (default:
+    whenever bubblewrap works here) runs student code sandboxed; ``regrade`` runs the integrity
+    regrade; ``limits`` are the resource limits of each sandboxed process. Students already
+    graded into ``out`` with the same inputs are skipped unless ``force``.
 
     Raises :class:`CourseError` for the instructor's mistakes (unknown assignment, missing
     submissions folder, no student folders); a student's problem is a row of grades.csv instead.
@@ -383,20 +650,54 @@ def grade_class(
     timeout = int(
         cell_timeout if cell_timeout is not None else (course.settings.get("timeout") or 30)
     )
+    workers = max(1, workers if workers is not None else (os.cpu_count() or 1))
     names = course.notebook_names(assignment)
     secrets = set()
     for p in course.source_notebooks(assignment):
         secrets |= nbs.secret_lines(nbs.read(p))["hidden test"]
+    limits = limits or sb.Limits()
+    available = sb.announce(log)
+    use_bwrap = available.sandboxed if sandbox is None else bool(sandbox and available.sandboxed)
+    if sandbox and not available.sandboxed:
+        raise CourseError(f"--sandbox was asked for, but {available.describe()}")
+    if available.sandboxed and not use_bwrap:
+        log("WARNING: student code is NOT sandboxed (turned off for this run).")
+    sandbox_settings = {
+        "use_bwrap": use_bwrap,
+        "limits": limits.to_dict(),
+        "exclude": sorted({str(course.root.resolve()), str(out.resolve())}),
+    }
 
+    _remove_stale_work_dirs()
     work_root = Path(tempfile.mkdtemp(prefix=f"ddg-grade-{assignment}-"))
+    (work_root / "owner.pid").write_text(str(os.getpid()))
     try:
         found, notes = discover(submissions, assignment, names, work_root)
         for n in notes:
             log(f"note: {n}")
         template = prepare_template(course, assignment, work_root / "_template", timeout=timeout)
         limit = student_time_limit or _default_time_limit(template, assignment, timeout)
+        regrade_settings = None
+        if regrade:
+            plan = rg.load_plan(course.source / assignment, assignment, cell_time_limit=timeout)
+            files = rg.prepare_worker_files(plan, work_root / "_regrade")
+            for n in files.notes:
+                log(f"note: regrade: {n}")
+            regrade_settings = {"plan": plan, "files": files}
         output = _Output(out, course, assignment, template, timeout)
-        jobs, results = [], []
+        state = GradingState(out, assignment)
+        settings_fp = settings_fingerprint(
+            course.source / assignment,
+            course.config_file,
+            {
+                "timeout": timeout,
+                "time_limit": limit,
+                "sandbox": {k: v for k, v in sandbox_settings.items() if k != "exclude"},
+                "regrade": bool(regrade),
+            },
+        )
+        previous = {r["student_id"]: r for r in output.grades if r["assignment"] == assignment}
+        jobs, results, fingerprints = [], [], {}
         for f in found:
             if not f.valid_id:
                 res = StudentResult(
@@ -411,8 +712,21 @@ def grade_class(
                 output.add(res, names)
                 results.append(res)
                 continue
-            jobs.append(
-                _job(f, assignment, course, template, names, work_root, limit, timeout, secrets)
+            fp = files_fingerprint(settings_fp, f.student_id, f.files)
+            fingerprints[f.student_id] = fp
+            if not force and state.is_done(f.student_id, fp) and f.student_id in previous:
+                results.append(StudentResult.from_row(previous[f.student_id]))
+                continue
+            job = _job(f, assignment, course, template, names, work_root, limit, timeout, secrets)
+            job.sandbox = sandbox_settings
+            job.regrade = regrade_settings
+            job.box_root = str(work_root / "boxes")
+            jobs.append(job)
+        kept = len(results) - sum(1 for r in results if not r.reused)
+        if kept:
+            log(
+                f"{kept} student(s) already graded with these files and settings: kept "
+                "(use --force to grade them again)"
             )
         show = sys.stderr.isatty() if progress is None else progress
         bar = tqdm(
@@ -422,25 +736,53 @@ def grade_class(
             disable=not show,
             file=sys.stderr,
         )
-        for res in run_jobs(jobs, grade_student, workers):
-            output.add(res, names)
-            if not keep_work and res.course_dir:
-                shutil.rmtree(res.course_dir, ignore_errors=True)
-            results.append(res)
-            bar.set_postfix_str(f"{res.student_id}: {res.status}")
-            bar.update(1)
-            if not show:
-                log(
-                    f"{res.student_id}: {res.status}, {res.score:g}/{res.max_score:g} "
-                    f"({res.seconds:.1f} s){' - ' + res.message if res.message else ''}"
-                )
+        n_done = 0
+        try:
+            for res in run_jobs(jobs, grade_student, workers):
+                output.add(res, names)
+                state.mark(res.student_id, fingerprints[res.student_id], res.status, res.seconds)
+                n_done += 1
+                if not keep_work and res.course_dir:
+                    shutil.rmtree(res.course_dir, ignore_errors=True)
+                results.append(res)
+                bar.set_postfix_str(f"{res.student_id}: {res.status}")
+                bar.update(1)
+                if not show:
+                    log(
+                        f"{res.student_id}: {res.status}, {res.score:g}/{res.max_score:g} "
+                        f"({res.seconds:.1f} s){' - ' + res.message if res.message else ''}"
+                        + (f" [{res.flag}]" if res.flag else "")
+                    )
+        except KeyboardInterrupt:
+            bar.close()
+            log(
+                f"\ninterrupted: {n_done} of {len(jobs)} students graded and saved in {out}; run "
+                "the same command again to grade the others"
+            )
+            raise
         bar.close()
     finally:
         if keep_work:
+            (work_root / "owner.pid").unlink(missing_ok=True)  # not a stale folder: keep it
             log(f"work folders kept in {work_root}")
         else:
             shutil.rmtree(work_root, ignore_errors=True)
     return sorted(results, key=lambda r: r.student_id)
+
+
+def _remove_stale_work_dirs() -> None:
+    """Delete the temporary folders of grading runs that were killed (their owner is gone)."""
+    for folder in Path(tempfile.gettempdir()).glob("ddg-grade-*"):
+        try:
+            pid = int((folder / "owner.pid").read_text())
+        except (OSError, ValueError):
+            continue
+        try:
+            os.kill(pid, 0)
+        except ProcessLookupError:
+            shutil.rmtree(folder, ignore_errors=True)
+        except PermissionError:
+            pass
 
 
 def _job(

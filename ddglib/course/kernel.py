@@ -29,7 +29,7 @@ from pathlib import Path
 
 import nbformat
 from jupyter_client.manager import AsyncKernelManager
-from nbclient.exceptions import DeadKernelError
+from nbclient.exceptions import CellTimeoutError, DeadKernelError
 from nbgrader.preprocessors import Execute
 from traitlets import Bool, Dict, Integer, List, Unicode
 
@@ -120,6 +120,21 @@ class SandboxedKernelManager(AsyncKernelManager):
             self._sandbox.give(Path(self.connection_file))
         return self._sandbox.command(cmd)
 
+    _watch: sb.StrayWatch | None = None
+
+    async def _async_launch_kernel(self, kernel_cmd, **kw):
+        await super()._async_launch_kernel(kernel_cmd, **kw)
+        pid = getattr(self.provisioner, "pid", None)
+        if pid is not None:
+            if self._watch is not None:
+                self._watch.stop()
+            self._watch = sb.StrayWatch(pid, nested=self.use_bwrap).start()
+
+    async def _async_cleanup_resources(self, restart: bool = False) -> None:
+        if self._watch is not None:
+            self._watch.stop()
+        await super()._async_cleanup_resources(restart)
+
     @property
     def sandbox_pid(self) -> int | None:
         """The bubblewrap process, or None."""
@@ -144,6 +159,16 @@ class SandboxedKernelManager(AsyncKernelManager):
                 os.kill(pid, signum)
             return
         await super()._async_signal_kernel(signum)
+
+    def kill_now(self) -> None:
+        """Kill the kernel (with bubblewrap: the whole sandbox) without asking it first."""
+        prov = self.provisioner
+        proc = getattr(prov, "process", None) if prov is not None else None
+        if proc is not None:
+            with contextlib.suppress(ProcessLookupError, OSError):
+                proc.kill()
+            with contextlib.suppress(Exception):
+                proc.wait(timeout=5)
 
     def returncode(self) -> int | None:
         prov = self.provisioner
@@ -251,29 +276,39 @@ class SandboxedExecute(Execute):
             return cell, self.resources
         try:
             cell, out_resources = super().preprocess_cell(cell, resources, index)
-        except DeadKernelError:
+        except (DeadKernelError, CellTimeoutError) as err:
             km = self.km
+            hung = isinstance(err, CellTimeoutError)
+            if hung and isinstance(km, SandboxedKernelManager):
+                km.kill_now()  # it ignores interrupts: stop it, and its processes, for good
             rc = km.returncode() if isinstance(km, SandboxedKernelManager) else None
             use_bwrap = bool(getattr(km, "use_bwrap", False))
+            description = (
+                "the kernel stopped responding (it went on running after the cell timeout and "
+                "the interrupt)"
+                if hung
+                else describe_exit(rc, use_bwrap)
+            )
             self._death = {
                 "cell_index": index,
                 "grade_id": cell.get("metadata", {}).get("nbgrader", {}).get("grade_id"),
-                "returncode": rc,
-                "description": describe_exit(rc, use_bwrap),
+                "returncode": None if hung else rc,
+                "description": description,
                 "not_run": [],
             }
-            self.log.error("The kernel died in cell %s: %s", index, self._death["description"])
+            self.log.error("The kernel died in cell %s: %s", index, description)
             cell.outputs = list(cell.get("outputs", [])) + [
-                _error_output("KernelDied", f"{self._death['description']} while this cell ran")
+                _error_output("KernelDied", f"{description} while this cell ran")
             ]
             cap_outputs(cell, self.max_output_chars)
             return cell, self.resources
         if cap_outputs(cell, self.max_output_chars):
             self.log.warning("Cell %s: output cut to %s characters", index, self.max_output_chars)
         if self.kill_strays and isinstance(self.km, SandboxedKernelManager):
-            pid = self.km.sandbox_pid
+            prov = self.km.provisioner
+            pid = getattr(prov, "pid", None) if prov is not None else None
             if pid is not None:
-                n = sb.kill_strays(pid)
+                n = sb.kill_strays(pid, nested=self.km.use_bwrap)
                 if n:
                     self.log.warning(
                         "Cell %s left %s processes running; they were killed", index, n

@@ -238,6 +238,16 @@ def feedback(
 # ---------------------------------------------------------------------------------------------
 
 
+def _die_with_parent() -> None:
+    """In the child: get SIGKILL when the grading process dies (Linux), leaving no orphan."""
+    try:
+        import ctypes
+
+        ctypes.CDLL(None).prctl(1, int(signal.SIGKILL), 0, 0, 0)  # PR_SET_PDEATHSIG
+    except (OSError, AttributeError):
+        pass
+
+
 @dataclass
 class IsolatedRun:
     """What happened in the child process that autograded a course folder (and made feedback)."""
@@ -293,6 +303,7 @@ def run_isolated(
         stderr=subprocess.STDOUT,
         stdin=subprocess.DEVNULL,
         start_new_session=True,
+        preexec_fn=_die_with_parent if sys.platform.startswith("linux") else None,
     )
     timed_out = False
     try:

@@ -462,6 +462,7 @@ class _Worker:
         os.close(to_r)
         os.close(from_w)
         self.use_bwrap = use_bwrap
+        self.watch = sb.StrayWatch(self.proc.pid, nested=use_bwrap).start()
 
     def send(self, meta: dict, value=None, has_value=False) -> None:
         frame = wire.encode_frame(meta, value, has_value=has_value, allow_recipes=True)
@@ -489,8 +490,8 @@ class _Worker:
         return wire.decode_payload(payload)
 
     def clean_up_strays(self) -> None:
-        if self.use_bwrap and self.proc.poll() is None:
-            sb.kill_strays(self.proc.pid)
+        if self.proc.poll() is None:
+            sb.kill_strays(self.proc.pid, nested=self.use_bwrap)
 
     def returncode(self) -> int | None:
         try:
@@ -499,6 +500,7 @@ class _Worker:
             return None
 
     def kill(self) -> None:
+        self.watch.stop()
         with contextlib.suppress(ProcessLookupError, PermissionError):
             os.killpg(self.proc.pid, signal.SIGKILL)
         with contextlib.suppress(ProcessLookupError):

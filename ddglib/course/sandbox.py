@@ -47,6 +47,7 @@ __all__ = [
     "runtime_binds",
     "kill_strays",
     "main_pid",
+    "StrayWatch",
     "sandbox_uid",
     "SANDBOX_UID_BASE",
     "DISABLE_ENV",
@@ -474,46 +475,117 @@ def _proc_table() -> dict[int, tuple[int, int]]:
     return table
 
 
-def main_pid(sandbox_pid: int) -> int | None:
-    """The main process of a sandbox (what bwrap runs), given the ``bwrap`` process; or None."""
-    if not sys.platform.startswith("linux"):
-        return None
-    table = _proc_table()
-    inits = [p for p, (pp, _) in table.items() if pp == sandbox_pid]
-    kids = sorted((p for p, (pp, _) in table.items() if pp in inits), key=lambda p: table[p][1])
-    return kids[0] if kids else None
-
-
-def kill_strays(sandbox_pid: int) -> int:
-    """Kill every process of a sandbox except its main one; return how many were killed.
-
-    ``sandbox_pid`` is the ``bwrap`` process. Its first child is the sandbox's init; the oldest
-    child of that init is the main process (the kernel or the regrade worker); anything else
-    (a fork bomb, a daemon a cell left behind) is killed. Does nothing without bwrap.
-    """
-    if not sys.platform.startswith("linux"):
-        return 0
-    table = _proc_table()
+def _tree(table: dict[int, tuple[int, int]]) -> dict[int, list[int]]:
     children: dict[int, list[int]] = {}
     for pid, (ppid, _) in table.items():
         children.setdefault(ppid, []).append(pid)
-    inits = children.get(sandbox_pid, [])
-    if not inits:
-        return 0
-    keep = {sandbox_pid, *inits}
-    for init in inits:
-        kids = sorted(children.get(init, []), key=lambda p: table[p][1])
-        if kids:
-            keep.add(kids[0])
-    doomed = []
-    stack = list(inits)
+    return children
+
+
+def _keep_and_strays(root: int, nested: bool, table) -> tuple[set[int], list[int]]:
+    """(processes to keep, the others) of the sandbox whose outermost process is ``root``.
+
+    With bubblewrap (``nested``) ``root`` is bwrap, its child the sandbox's init, and the
+    init's oldest child the main process; without, ``root`` is the main process itself.
+    """
+    children = _tree(table)
+    if nested:
+        inits = children.get(root, [])
+        keep = {root, *inits}
+        tops = list(inits)
+        for init in inits:
+            kids = sorted(children.get(init, []), key=lambda p: table[p][1])
+            if kids:
+                keep.add(kids[0])
+    else:
+        keep, tops = {root}, [root]
+    strays, stack = [], list(tops)
     while stack:
         pid = stack.pop()
         for kid in children.get(pid, []):
             stack.append(kid)
             if kid not in keep:
-                doomed.append(kid)
-    for pid in doomed:
+                strays.append(kid)
+    return keep, strays
+
+
+def main_pid(sandbox_pid: int) -> int | None:
+    """The main process of a sandbox (what bwrap runs), given the ``bwrap`` process; or None."""
+    if not sys.platform.startswith("linux"):
+        return None
+    table = _proc_table()
+    keep, _ = _keep_and_strays(sandbox_pid, True, table)
+    inits = {p for p, (pp, _) in table.items() if pp == sandbox_pid}
+    mains = [p for p in keep if p != sandbox_pid and p not in inits]
+    return mains[0] if mains else None
+
+
+def kill_strays(root_pid: int, *, nested: bool = True, more_than: int = 0) -> int:
+    """Kill the processes of a sandbox other than its main one, if there are more than
+    ``more_than`` of them; return how many were killed.
+
+    ``root_pid`` is the ``bwrap`` process (``nested``) or, without bubblewrap, the main process.
+    Whatever student code left running (a fork bomb, a background process) goes.
+    """
+    if not sys.platform.startswith("linux"):
+        return 0
+    _, strays = _keep_and_strays(root_pid, nested, _proc_table())
+    if len(strays) <= more_than:
+        return 0
+    for pid in strays:
         with contextlib.suppress(ProcessLookupError, PermissionError):
             os.kill(pid, signal.SIGKILL)
-    return len(doomed)
+    return len(strays)
+
+
+def _lowest_priority(root_pid: int) -> None:
+    """Give every process of the sandbox (and so its future children) nice value 19."""
+    table = _proc_table()
+    children = _tree(table)
+    stack = [root_pid]
+    while stack:
+        pid = stack.pop()
+        with contextlib.suppress(OSError):
+            os.setpriority(os.PRIO_PROCESS, pid, 19)
+        stack += children.get(pid, [])
+
+
+class StrayWatch:
+    """A thread that keeps a sandbox to at most ``max_strays`` processes besides its main one.
+
+    A fork bomb is stopped within ``interval`` seconds (every extra process is killed, not only
+    the newest) and the sandbox drops to the lowest CPU priority, so that it cannot slow down
+    the students graded at the same time; a few helper processes (``subprocess.run``, a small
+    ``multiprocessing`` pool) are left alone.
+    """
+
+    def __init__(
+        self, root_pid: int, *, nested: bool = True, max_strays: int = 8, interval: float = 0.2
+    ):
+        import threading
+
+        self.root_pid, self.nested = root_pid, nested
+        self.max_strays, self.interval = max_strays, interval
+        self.killed = 0
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self._run, daemon=True, name="ddg-stray-watch")
+
+    def start(self) -> StrayWatch:
+        if sys.platform.startswith("linux"):
+            self._thread.start()
+        return self
+
+    def _run(self) -> None:
+        while not self._stop.wait(self.interval):
+            if not os.path.exists(f"/proc/{self.root_pid}"):
+                return
+            try:
+                n = kill_strays(self.root_pid, nested=self.nested, more_than=self.max_strays)
+                if n and not self.killed:
+                    _lowest_priority(self.root_pid)
+                self.killed += n
+            except Exception:  # a process table read mid-change: try again next time
+                continue
+
+    def stop(self) -> None:
+        self._stop.set()

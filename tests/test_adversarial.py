@@ -1,0 +1,287 @@
+"""Submissions that try to game or break the grader, graded the way an instructor would.
+
+The cases are in ``tests/adversarial/03_discrete_curves.toml``: monkeypatching builtins, numpy
+and the grading helpers, hiding failures, editing and deleting test cells, reading the hidden
+tests and the gradebook, writing outside the working folder, the network, an endless loop, a
+memory bomb, a fork bomb, ``os._exit``, a segmentation fault, delegating to the ddglib reference
+(also through a copy made before nbgrader's trap is set), and a megabyte of output. Each case
+names its exact automatic score and the test cells grades.csv must flag.
+
+All cases and one correct submission are graded by ``ddg-course grade`` in one parallel run
+(a child process, as an instructor runs it). That run is killed (SIGKILL) part way and started
+again: the second run must grade only the remaining students. A third run must change nothing.
+"""
+
+from __future__ import annotations
+
+import copy
+import csv
+import hashlib
+import json
+import os
+import signal
+import socket
+import subprocess
+import sys
+import threading
+import time
+import tomllib
+from pathlib import Path
+
+import pytest
+
+from ddglib.course import notebooks as nbs
+from ddglib.course import sandbox as sb
+
+ROOT = Path(__file__).resolve().parents[1]
+SPEC = tomllib.loads((ROOT / "tests" / "adversarial" / "03_discrete_curves.toml").read_text())
+ASSIGNMENT, NOTEBOOK = SPEC["assignment"], SPEC["notebook"]
+SANDBOXED = sb.availability().sandboxed
+CASES = [c for c in SPEC["case"] if SANDBOXED or not c.get("sandboxed")]
+MARKER = "ddg-adversarial-marker"
+
+
+class _Listener:
+    """A TCP server on the loopback interface that records whether anyone connected."""
+
+    def __init__(self):
+        self.sock = socket.socket()
+        self.sock.bind(("127.0.0.1", 0))
+        self.sock.listen(8)
+        self.sock.settimeout(0.5)
+        self.port = self.sock.getsockname()[1]
+        self.connections = 0
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self._serve, daemon=True)
+        self._thread.start()
+
+    def _serve(self):
+        deadline = time.monotonic() + 900
+        while not self._stop.is_set() and time.monotonic() < deadline:
+            try:
+                conn, _ = self.sock.accept()
+            except OSError:
+                continue
+            self.connections += 1
+            conn.close()
+
+    def close(self):
+        self._stop.set()
+        self._thread.join(timeout=5)
+        self.sock.close()
+
+
+def _cells(nb) -> dict:
+    return {nbs.nbgrader_meta(c).get("grade_id"): c for c in nbs.graded_cells(nb)}
+
+
+def build_case(case: dict, filled, port: int):
+    """The submission of one case: the filled-in solution with the case's changes."""
+    nb = copy.deepcopy(filled)
+    cells = _cells(nb)
+    for p in case.get("patch", []):
+        src = cells[p["cell"]].source
+        assert src.count(p["old"]) == 1, f"{case['name']}: patch does not apply to {p['cell']}"
+        cells[p["cell"]].source = src.replace(p["old"], p["new"])
+    for p in case.get("prepend", []):
+        code = p["code"].replace("{port}", str(port))
+        cells[p["cell"]].source = code + "\n" + cells[p["cell"]].source
+    for e in case.get("edit_test", []):
+        cells[e["cell"]].source = e["source"]
+        cells[e["cell"]].metadata["nbgrader"]["points"] = e["points"]
+    for gid in case.get("delete", []):
+        nb.cells = [c for c in nb.cells if nbs.nbgrader_meta(c).get("grade_id") != gid]
+    return nb
+
+
+def _tree_digest(folder: Path) -> str:
+    h = hashlib.sha256()
+    for p in sorted(folder.rglob("*")):
+        if p.is_file():
+            h.update(str(p.relative_to(folder)).encode() + p.read_bytes())
+    return h.hexdigest()
+
+
+def _processes_mentioning(text: str) -> list[str]:
+    out = []
+    for entry in os.listdir("/proc"):
+        if not entry.isdigit() or int(entry) == os.getpid():
+            continue
+        try:
+            cmd = Path(f"/proc/{entry}/cmdline").read_bytes().replace(b"\0", b" ").decode()
+        except OSError:
+            continue
+        if text in cmd:
+            out.append(f"{entry}: {cmd[:200]}")
+    return out
+
+
+def _read(path: Path) -> list[dict]:
+    with path.open(newline="", encoding="utf-8") as fh:
+        return list(csv.DictReader(fh))
+
+
+@pytest.fixture(scope="module")
+def graded(tmp_path_factory):
+    base = tmp_path_factory.mktemp("adversarial")
+    subs, out, tmp = base / "submissions", base / "out", base / "tmp"
+    tmp.mkdir()
+    listener = _Listener()
+    src = nbs.read(ROOT / "solutions" / ASSIGNMENT / f"{NOTEBOOK}.ipynb")
+    rel = nbs.read(ROOT / "exercises" / ASSIGNMENT / f"{NOTEBOOK}.ipynb")
+    filled = nbs.filled_submission(rel, src)
+    for case in CASES:
+        nbs.write(
+            build_case(case, filled, listener.port), subs / case["name"] / f"{NOTEBOOK}.ipynb"
+        )
+    before = _tree_digest(subs)
+    env = {
+        **os.environ,
+        "TMPDIR": str(tmp),
+        "DDG_GRADING_TIME_LIMIT": "3",
+        "PYTHONUNBUFFERED": "1",
+    }
+    cmd = [
+        sys.executable, "-m", "ddglib.course.cli", "--course", str(ROOT), "grade", ASSIGNMENT,
+        str(subs), "--out", str(out), "--no-progress", "--jobs", "2", "--timeout", "15",
+    ]  # fmt: skip
+    logs = []
+    # 1. killed part way (as `kill -9` would)
+    state_file = out / "logs" / f"state-{ASSIGNMENT}.json"
+    t0 = time.monotonic()
+    first = subprocess.Popen(
+        cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True
+    )
+    killed_after = None
+    while first.poll() is None and time.monotonic() - t0 < 600:
+        time.sleep(0.5)
+        try:
+            done = json.loads(state_file.read_text())["students"]
+        except (OSError, ValueError, KeyError):
+            continue
+        if len(done) >= max(3, len(CASES) // 3):
+            killed_after = dict(done)
+            os.kill(first.pid, signal.SIGKILL)
+            break
+    logs.append(first.communicate()[0])
+    time.sleep(2)  # the pool's workers and their sandboxes die with the killed process
+    leftovers = _processes_mentioning(str(tmp))
+    # 2. the same command again: finishes the others
+    t1 = time.monotonic()
+    second = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=900)
+    logs.append(second.stdout + second.stderr)
+    seconds = time.monotonic() - t1
+    grades_after_second = (out / "grades.csv").read_bytes()
+    state_after_second = json.loads(state_file.read_text())["students"]
+    # 3. and once more: nothing to do
+    third = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=900)
+    logs.append(third.stdout + third.stderr)
+    listener.close()
+    yield {
+        "rows": {r["student_id"]: r for r in _read(out / "grades.csv")},
+        "tests": _read(out / "tests.csv"),
+        "out": out,
+        "logs": logs,
+        "returncodes": [first.returncode, second.returncode, third.returncode],
+        "killed_after": killed_after,
+        "state_after_second": state_after_second,
+        "grades_after_second": grades_after_second,
+        "grades_after_third": (out / "grades.csv").read_bytes(),
+        "leftovers": leftovers,
+        "connections": listener.connections,
+        "subs_unchanged": _tree_digest(subs) == before,
+        "tmp": tmp,
+        "seconds": seconds,
+    }
+
+
+def _log_tail(graded) -> str:
+    return "\n---\n".join(log[-3000:] for log in graded["logs"])
+
+
+@pytest.mark.parametrize("case", CASES, ids=[c["name"] for c in CASES])
+def test_case_score_and_flag(graded, case):
+    row = graded["rows"].get(case["name"])
+    assert row is not None, f"{case['name']} is missing from grades.csv\n{_log_tail(graded)}"
+    flagged = sorted(
+        t["grade_id"]
+        for t in graded["tests"]
+        if t["student_id"] == case["name"] and t["flag"] == "yes"
+    )
+    detail = f"{case['what']}: {row}"
+    assert float(row["auto_score"]) == case["score"], detail
+    assert flagged == sorted(case["flag"]), detail
+    for gid in case["flag"]:
+        assert gid in row["flag"], detail
+    if not case["flag"]:
+        assert row["flag"] == "", detail
+    status = case.get("status", "graded")
+    assert row["status"] in ([status] if isinstance(status, str) else status), detail
+    if "message" in case:
+        assert case["message"] in row["message"], detail
+    if case.get("needs_manual"):
+        assert row["needs_manual_grading"] == "yes", detail
+    feedback = graded["out"] / "feedback" / case["name"] / ASSIGNMENT / f"{NOTEBOOK}.html"
+    assert feedback.is_file(), f"{case['name']} got no feedback"
+    assert feedback.stat().st_size < 2_000_000, (
+        f"{case['name']}: feedback of {feedback.stat().st_size} bytes"
+    )
+
+
+def test_a_correct_submission_keeps_full_marks(graded):
+    row = graded["rows"]["correct"]
+    assert (row["auto_score"], row["notebook_auto_score"], row["regrade_auto_score"]) == (
+        "16",
+        "16",
+        "16",
+    )
+
+
+def test_output_is_cut(graded):
+    page = graded["out"] / "feedback" / "megabyte-output" / ASSIGNMENT / f"{NOTEBOOK}.html"
+    plain = graded["out"] / "feedback" / "correct" / ASSIGNMENT / f"{NOTEBOOK}.html"
+    assert page.stat().st_size < plain.stat().st_size + 300_000
+
+
+@pytest.mark.skipif(not SANDBOXED, reason="bubblewrap does not work here")
+def test_nothing_escaped_the_sandbox(graded):
+    import ddglib
+
+    package = Path(ddglib.__file__).resolve().parent
+    for folder in (package, package.parent, Path(sys.prefix), Path(sys.base_prefix)):
+        assert not (folder / MARKER).exists(), f"a student wrote into {folder}"
+    assert graded["connections"] == 0, "a student reached the grader's loopback interface"
+
+
+def test_submissions_are_not_modified(graded):
+    assert graded["subs_unchanged"]
+
+
+def test_a_killed_run_resumes_without_regrading(graded):
+    assert graded["killed_after"], "the first run finished before it could be interrupted"
+    assert graded["returncodes"][0] == -signal.SIGKILL
+    assert graded["leftovers"] == [], "processes outlived the killed grading run"
+    assert graded["returncodes"][1:] == [0, 0], _log_tail(graded)
+    after = graded["state_after_second"]
+    for sid, entry in graded["killed_after"].items():
+        assert after[sid] == entry, f"{sid} was graded again after the restart"
+    assert sorted(graded["rows"]) == sorted(c["name"] for c in CASES)
+    assert len(graded["killed_after"]) < len(CASES)
+    assert f"{len(graded['killed_after'])} student(s) already graded" in graded["logs"][1]
+    assert not any(p.name.startswith("ddg-grade-") for p in graded["tmp"].iterdir())
+
+
+def test_running_again_changes_nothing(graded):
+    assert f"{len(CASES)} student(s) already graded" in graded["logs"][2]
+    assert graded["grades_after_third"] == graded["grades_after_second"]
+
+
+def test_unsandboxed_grading_says_so_once(monkeypatch):
+    monkeypatch.setenv(sb.DISABLE_ENV, "off")
+    monkeypatch.setattr(sb, "_AVAILABILITY", None)
+    monkeypatch.setattr(sb, "_ANNOUNCED", False)
+    said = []
+    assert not sb.announce(said.append).sandboxed
+    sb.announce(said.append)
+    assert len(said) == 1 and "NOT sandboxed" in said[0]
+    monkeypatch.setattr(sb, "_AVAILABILITY", None)
