@@ -64,6 +64,10 @@ MASS_KINDS = ("barycentric", "voronoi", "mixed")
 # by the allocator instead of being mapped afresh, page by page, for each array), large enough
 # that the per-block overhead is negligible. 16k faces measured fastest on 1.3M-face meshes.
 _BLOCK = 1 << 14
+# Faces whose per-corner values are buffered before one np.bincount sums them into vertices: a
+# multiple of _BLOCK that bounds the buffer (6 MB per quantity) while the O(n) cost of each
+# bincount is paid only m / _CHUNK times.
+_CHUNK = 1 << 18
 
 
 def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -215,13 +219,11 @@ def _blocks(V: np.ndarray, F: np.ndarray, nondegenerate: bool = True, block: int
     """
     block = _BLOCK if block is None else max(int(block), 1)
     VT = np.ascontiguousarray(V.T)
-    FT = np.ascontiguousarray(F.T)
     # squared bounding-box diagonal, from the contiguous rows (a column reduction of V is slow)
     scale = float(np.sum((VT.max(axis=1) - VT.min(axis=1)) ** 2))
     limit = 2e-14 * max(scale, np.finfo(float).tiny)
     for start in range(0, F.shape[0], block):
-        stop = start + block
-        g = _Geometry(V, F[start:stop], VT, FT[:, start:stop])
+        g = _Geometry(V, F[start : start + block], VT)
         g.start = start
         if nondegenerate and np.any(g.dbl <= limit):
             as_mesh(V, F, nondegenerate=True)  # raises, naming the first zero-area face
@@ -250,18 +252,21 @@ class _CornerSums:
     """Collect per-corner values block by block, then sum them into vertices in one go.
 
     ``add(g, j, values)`` stores the (3, m_block) values of quantity ``j`` for block ``g``;
-    ``sums()`` returns the (k, n) vertex sums (one ``np.bincount`` per quantity).
+    ``sums()`` returns the (k, n) vertex sums (one ``np.bincount`` per quantity). It covers the
+    faces ``start:stop`` (default all); ``values[j][:, f - start]`` belongs to face ``f``.
     """
 
-    def __init__(self, F: np.ndarray, n: int, k: int):
-        self.FT, self.n = F.T, n  # F.T.ravel() below makes the one contiguous copy
-        self.values = [np.empty((3, F.shape[0])) for _ in range(k)]
+    def __init__(self, F: np.ndarray, n: int, k: int, start: int = 0, stop: int | None = None):
+        self.F, self.n = F[start:stop], n
+        self.start = start
+        self.stop = start + self.F.shape[0]
+        self.values = [np.empty((3, self.F.shape[0])) for _ in range(k)]
 
     def add(self, g: _Geometry, j: int, values: np.ndarray) -> None:
-        self.values[j][:, g.start : g.start + g.m] = values
+        self.values[j][:, g.start - self.start : g.start - self.start + g.m] = values
 
     def sums(self) -> np.ndarray:
-        idx = self.FT.ravel()
+        idx = self.F.T.ravel()  # corner-major, like the values
         n = self.n
         return np.stack([np.bincount(idx, weights=v.ravel(), minlength=n) for v in self.values])
 
@@ -269,13 +274,19 @@ class _CornerSums:
 def _vertex_sums(V: np.ndarray, F: np.ndarray, corner_values, k: int, nondegenerate: bool = True):
     """(k, n) vertex sums of the k per-corner (3, m) arrays ``corner_values(g)`` returns.
 
-    ``V, F`` must be validated already; the faces are processed block by block.
+    ``V, F`` must be validated already; the faces are processed block by block, and their
+    values summed into the vertices every ``_CHUNK`` faces.
     """
-    acc = _CornerSums(F, V.shape[0], k)
+    total = np.zeros((k, V.shape[0]))
+    acc = None
     for g in _blocks(V, F, nondegenerate):
+        if acc is None or g.start + g.m > acc.stop:
+            if acc is not None:
+                total += acc.sums()
+            acc = _CornerSums(F, V.shape[0], k, g.start, g.start + max(_CHUNK, g.m))
         for j, values in enumerate(corner_values(g)):
             acc.add(g, j, values)
-    return acc.sums()
+    return total + acc.sums()
 
 
 def _unit_normals(S: np.ndarray, weight: np.ndarray) -> np.ndarray:
