@@ -27,6 +27,7 @@ import shutil
 import signal
 import subprocess
 import sys
+import threading
 import time
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
@@ -191,10 +192,15 @@ def _converter(cls, course_dir: Path, assignment: str, student: str = "*"):
     return conv
 
 
+# nbgrader's converters change the working directory and the "traitlets" logger of the whole
+# process: one at a time when threads call them (ddg-course check runs assignments in threads).
+_CONVERTER_LOCK = threading.Lock()
+
+
 def _run_converter(cls, course_dir, assignment, student="*", logfile=None) -> bool:
     from nbgrader.converters.base import NbGraderException
 
-    with _nbgrader_logging(logfile):
+    with _CONVERTER_LOCK, _nbgrader_logging(logfile):
         conv = _converter(cls, Path(course_dir), assignment, student)
         try:
             conv.start()
