@@ -512,6 +512,8 @@ def check_array(
     atol: float = 1e-10,
     sign: str | None = None,
     item: str | None = None,
+    geometry=None,
+    uv_faces=None,
 ):
     """Check a numpy array against the expected one; fail with a plain-English verdict.
 
@@ -528,6 +530,14 @@ def check_array(
         (each row may be negated, e.g. directions, which have no sign).
     item
         What one row is ("vertex", "face", "point"), used in messages.
+    geometry : (V, F), optional
+        The mesh the result lives on. When the values are wrong and there is one row per vertex
+        or per face, a picture of the mesh coloured by ``|got - expected|`` is shown in the
+        notebook (hence in the feedback) before the error is raised
+        (:func:`ddglib.grading_figures.show_error_figure`; best effort, never changes the verdict).
+    uv_faces : (m, 3) int array, optional
+        For a parametrization (``received`` of shape (n, 2)): also show the map with its flipped
+        triangles.
 
     Order of the checks: type, dtype, shape, finiteness, values. A shape or dtype mistake is
     reported as such, never as a numerical mismatch.
@@ -589,6 +599,10 @@ def check_array(
         detail = f"(expected {_fmt(expected[worst])}, got {_fmt(got[worst])})"
     hint = _scale_hint(g, e) if sign is None else ""
     hint += _unit_hint(got.astype(np.float64), expected.astype(np.float64))
+    if geometry is not None:
+        from .grading_figures import show_error_figure
+
+        show_error_figure(*geometry, g, e, title=_prefix(what, mesh)[:-2], uv_faces=uv_faces)
     _fail(
         what,
         mesh,
@@ -827,6 +841,8 @@ def compare(
     item: str | None = None,
     time_limit: float | None = None,
     fields: tuple[str, ...] | None = None,
+    geometry=None,
+    uv_faces=None,
     **kwargs,
 ):
     """Run ``ddglib.<name>`` and the student's ``name`` on the same input and compare the results.
@@ -834,8 +850,10 @@ def compare(
     The check follows the reference's type: sparse matrix, array, integer, float, a dataclass or
     a (named) tuple compared field by field (``fields`` names the entries of a plain tuple, e.g.
     ``("E", "F", "G")``). ``sign`` may be a dict from field name to sign mode (e.g.
-    ``{"d1": "rows"}``). ``mesh``, ``rtol``, ``atol``, ``sign``, ``item``, ``time_limit`` and
-    ``fields`` are this helper's own keywords; the others go to both functions.
+    ``{"d1": "rows"}``). ``geometry=(V, F)`` and ``uv_faces`` are passed to :func:`check_array`
+    (a picture of the error on the mesh when an array result is wrong). ``mesh``, ``rtol``,
+    ``atol``, ``sign``, ``item``, ``time_limit``, ``fields``, ``geometry`` and ``uv_faces`` are
+    this helper's own keywords; the others go to both functions.
 
     Returns None, so that a test cell ending with it shows no value (nbgrader reads a number
     shown by a test cell as partial credit); use :func:`call` for the student's result.
@@ -858,10 +876,14 @@ def compare(
         sign=sign,
         item=item,
         fields=fields,
+        geometry=geometry,
+        uv_faces=uv_faces,
     )
 
 
-def _compare_value(got, expected, *, what, mesh, rtol, atol, sign, item, fields=None):
+def _compare_value(
+    got, expected, *, what, mesh, rtol, atol, sign, item, fields=None, geometry=None, uv_faces=None
+):
     if sp.issparse(expected):
         check_sparse(got, expected, what=what, mesh=mesh, rtol=rtol, atol=atol)
     elif dataclasses.is_dataclass(expected) and not isinstance(expected, type):
@@ -949,6 +971,8 @@ def _compare_value(got, expected, *, what, mesh, rtol, atol, sign, item, fields=
             atol=atol,
             sign=sign if not isinstance(sign, dict) else None,
             item=item,
+            geometry=geometry,
+            uv_faces=uv_faces,
         )
 
 
