@@ -68,7 +68,7 @@ def test_targets_are_reported(rows):
     checks = bench.check_targets(rows)
     texts = [t for _, t in checks]
     assert any(t.startswith("cotan_laplacian: ratio") for t in texts)
-    assert any(t.startswith("peak memory") for t in texts)
+    assert any(t.startswith("cotan_laplacian: peak") for t in texts)
     assert all(isinstance(met, bool) for met, _ in checks)
 
 
