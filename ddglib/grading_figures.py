@@ -102,7 +102,7 @@ def error_image(V, F, got, expected, *, title: str) -> bytes:
         clim=(0.0, top if top > 0 else 1.0),
         cmap="magma_r",
         title=title,
-        scalar_bar_title="|got - expected|",
+        scalar_bar_title="error",
         show=False,
         off_screen=True,
         window_size=_WINDOW,
