@@ -194,13 +194,19 @@ def test_class_gradebook_and_per_test_scores(graded):
     assert (out / "autograded" / "alice" / ASSIGNMENT / f"{NOTEBOOK}.ipynb").is_file()
 
 
-def test_instructor_mistakes_exit_non_zero(tmp_path):
-    proc = _run("grade", "no_such_assignment", str(tmp_path), "--out", str(tmp_path / "out"))
-    assert proc.returncode == 2 and "unknown assignment" in proc.stderr
-    proc = _run("grade", ASSIGNMENT, str(tmp_path / "missing"), "--out", str(tmp_path / "out"))
-    assert proc.returncode == 2 and "does not exist" in proc.stderr
+def test_instructor_mistakes_exit_non_zero(tmp_path, capsys):
+    from ddglib.course.cli import main
+
+    def run(*args):
+        code = main(list(args))
+        return code, capsys.readouterr().err
+
+    code, err = run("grade", "no_such_assignment", str(tmp_path), "--out", str(tmp_path / "out"))
+    assert code == 2 and "unknown assignment" in err
+    code, err = run("grade", ASSIGNMENT, str(tmp_path / "missing"), "--out", str(tmp_path / "out"))
+    assert code == 2 and "does not exist" in err
     (tmp_path / "empty").mkdir()
-    proc = _run("grade", ASSIGNMENT, str(tmp_path / "empty"), "--out", str(tmp_path / "out"))
-    assert proc.returncode == 2 and "no student folders" in proc.stderr
-    proc = _run("check", "no_such_assignment")
-    assert proc.returncode == 2 and "unknown assignment" in proc.stderr
+    code, err = run("grade", ASSIGNMENT, str(tmp_path / "empty"), "--out", str(tmp_path / "out"))
+    assert code == 2 and "no student folders" in err
+    code, err = run("check", "no_such_assignment")
+    assert code == 2 and "unknown assignment" in err
