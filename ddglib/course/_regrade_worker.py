@@ -121,6 +121,15 @@ class _Encoder:
                 "args": [self.enc(a, depth + 1) for a in x.args],
                 "kwargs": [[str(k), self.enc(v, depth + 1)] for k, v in x.kwargs.items()],
             }
+        if _is_dataclass_instance(x):
+            import dataclasses
+
+            names = [f.name for f in dataclasses.fields(x)]
+            return {
+                "t": "dataclass",
+                "name": str(type(x).__name__),
+                "items": [[n, self.enc(getattr(x, n, None), depth + 1)] for n in names],
+            }
         if isinstance(x, tuple):
             out = {"t": "tuple", "items": [self.enc(i, depth + 1) for i in x[:MAX_ITEMS]]}
             fields = getattr(type(x), "_fields", None)
@@ -133,6 +142,10 @@ class _Encoder:
         if isinstance(x, dict) and self.allow_recipes:
             return {"t": "dict", "items": [[str(k), self.enc(v, depth + 1)] for k, v in x.items()]}
         return {"t": "rejected", "type": _type_name(x)}
+
+
+def _is_dataclass_instance(x) -> bool:
+    return hasattr(type(x), "__dataclass_fields__") and not isinstance(x, type)
 
 
 def _sparse_parts(x):
@@ -233,6 +246,13 @@ class _Decoder:
             return tuple(vals)
         if t == "sparse":
             return self._sparse(node)
+        if t == "dataclass":
+            items = node.get("items")
+            if not isinstance(items, list) or len(items) > 1000:
+                raise FrameError("malformed dataclass")
+            names = [str(k) for k, _ in items]
+            values = [self.dec(v, depth + 1) for _, v in items]
+            return _dataclass(node.get("name"), names, values)
         if t == "rejected":
             return Rejected(str(node.get("type", "an object")))
         if t == "recipe" and self.allow_recipes:
@@ -296,6 +316,20 @@ def _namedtuple(name, fields, vals):
         return tuple(vals)
     name = name if isinstance(name, str) and name.isidentifier() else "Result"
     return collections.namedtuple(name, fields)(*vals)
+
+
+def _dataclass(name, fields, values):
+    """An instance of a dataclass made here, with the same name and fields (no methods)."""
+    import dataclasses
+    import keyword
+
+    if not all(f.isidentifier() and not keyword.iskeyword(f) for f in fields) or len(
+        set(fields)
+    ) != len(fields):
+        raise FrameError("malformed dataclass")
+    name = name if isinstance(name, str) and name.isidentifier() else "Result"
+    cls = dataclasses.make_dataclass(name, fields, eq=False, repr=True)
+    return cls(*values)
 
 
 def decode_payload(payload: bytes, *, allow_recipes=False, build_recipe=None) -> dict:
@@ -440,7 +474,9 @@ def _worker(rfd: int, wfd: int) -> int:
             elif callable(shell.user_ns[name]) and not isinstance(
                 shell.user_ns[name], (np.ndarray, np.generic)
             ):
-                send({"op": "value", "kind": "callable"})
+                module = getattr(shell.user_ns[name], "__module__", None)
+                module = module if isinstance(module, str) else None
+                send({"op": "value", "kind": "callable", "module": module})
             else:
                 send({"op": "value", "kind": "value"}, shell.user_ns[name], has_value=True)
         elif op == "call":

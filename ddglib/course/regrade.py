@@ -33,7 +33,6 @@ import ast
 import builtins
 import compileall
 import contextlib
-import copy
 import importlib
 import os
 import select
@@ -74,9 +73,10 @@ MAX_RESTARTS = 6
 _WORKER_PATH = "/opt/ddg-regrade/worker.py"
 
 
-class Unavailable(Exception):
+class Unavailable(BaseException):
     """This test cell cannot be replayed outside the notebook (a setup problem, not the
-    student's): its nbgrader score stands."""
+    student's): its nbgrader score stands. (A BaseException: ddglib.grading's helpers catch
+    ``Exception`` from the student's function and would count it as the student's failure.)"""
 
 
 class _WorkerGone(Exception):
@@ -251,7 +251,7 @@ def load_plan(
     return AssignmentPlan(
         assignment=assignment,
         notebooks=notebooks,
-        blocked=sorted(b for b in blocked if b.startswith("ddglib.")),
+        blocked=sorted(blocked),
         hide=sorted(hide),
         skip={str(k): str(v) for k, v in spec.get("skip", {}).items()},
         call_time_limit=spec.get("call_time_limit"),
@@ -269,9 +269,9 @@ def load_plan(
 class WorkerFiles:
     """Prepared once per grading run: the emptied ddglib copy and the worker program."""
 
-    root: str  # holds ddglib/ (the copy) and worker.py
+    root: str  # holds ddglib/ (the copy), stand-ins for other packages, and worker.py
     blocked: list[str]
-    hide_paths: list[str]
+    stubs: list[tuple[str, str]]  # (stand-in, the real package's folder) for libigl & co.
     notes: list[str] = field(default_factory=list)
 
     @property
@@ -337,7 +337,7 @@ def prepare_worker_files(plan: AssignmentPlan, dest: Path) -> WorkerFiles:
     )
     notes = []
     by_file: dict[Path, dict[str, str]] = {}
-    for dotted in plan.blocked:
+    for dotted in [b for b in plan.blocked if b.startswith("ddglib.")]:
         found = _resolve_blocked(dotted)
         if found is None or not (found[0] or "").startswith("ddglib"):
             notes.append(f"cannot block {dotted}: no such ddglib function")
@@ -365,13 +365,36 @@ def prepare_worker_files(plan: AssignmentPlan, dest: Path) -> WorkerFiles:
     (copy_dir / "_blocked.py").write_text(_BLOCKED_MODULE, encoding="utf-8")
     compileall.compile_dir(str(copy_dir), quiet=2, workers=1)
     shutil.copy2(Path(wire.__file__), dest / "worker.py")
-    hide_paths = []
+    stubs = []
     for pkg in plan.hide:
-        spec = importlib.util.find_spec(pkg) if pkg else None
-        if spec is not None:
-            for loc in spec.submodule_search_locations or []:
-                hide_paths.append(str(Path(loc).resolve()))
-    return WorkerFiles(str(dest), list(plan.blocked), hide_paths, notes)
+        spec = importlib.util.find_spec(pkg) if pkg.isidentifier() else None
+        if spec is None or not spec.submodule_search_locations:
+            continue
+        names = sorted(b.split(".", 1)[1] for b in plan.blocked if b.startswith(pkg + "."))
+        stub = dest / pkg
+        stub.mkdir()
+        (stub / "__init__.py").write_text(_STUB_PACKAGE.format(pkg=pkg, names=names))
+        for loc in spec.submodule_search_locations:
+            stubs.append((str(stub), str(Path(loc).resolve())))
+    return WorkerFiles(str(dest), list(plan.blocked), stubs, notes)
+
+
+_STUB_PACKAGE = '''"""{pkg} is not available while the assignment is regraded (by ddg-course)."""
+
+_BLOCKED = {names!r}
+
+
+def __getattr__(name):
+    if name in _BLOCKED:
+        def blocked(*args, **kwargs):
+            raise __import__("ddglib._blocked", fromlist=["blocked"]).blocked("{pkg}." + name)
+
+        return blocked
+    raise AttributeError(
+        f"module {pkg!r} has no attribute {{name!r}} ({pkg} is not available while this "
+        "assignment is regraded)"
+    )
+'''
 
 
 # ---------------------------------------------------------------------------------------------
@@ -432,8 +455,8 @@ class _Worker:
             overlays=[
                 (str(files.ddglib_copy), str(sb._ddglib_dir())),
                 (str(files.worker), _WORKER_PATH),
+                *[(stub, real) for stub, real in files.stubs],
             ],
-            hide=list(files.hide_paths),
         )
         self.sandbox.prepare()
         to_r, self.to_w = os.pipe()
@@ -444,8 +467,7 @@ class _Worker:
             boot = (
                 "import runpy, sys; root, script = sys.argv[1:3]; "
                 "sys.argv = [script, *sys.argv[3:]]; sys.path.insert(0, root); "
-                + "".join(f"sys.modules[{h!r}] = None; " for h in _hidden_names(files))
-                + "runpy.run_path(script, run_name='__main__')"
+                "runpy.run_path(script, run_name='__main__')"
             )
             argv = [sys.executable, "-I", "-c", boot, files.root, str(files.worker), str(to_r)]
             argv.append(str(from_w))
@@ -513,10 +535,6 @@ class _Worker:
         shutil.rmtree(self.sandbox.box, ignore_errors=True)
 
 
-def _hidden_names(files: WorkerFiles) -> list[str]:
-    return [Path(p).name for p in files.hide_paths]
-
-
 # ---------------------------------------------------------------------------------------------
 # a session: the worker, restarted as needed, and the calls the replay makes
 # ---------------------------------------------------------------------------------------------
@@ -541,10 +559,11 @@ class _Session:
         self.worker: _Worker | None = None
         self.bad_cells: dict[str, str] = {}  # label -> what happened
         self.cell_errors: dict[str, str] = {}
-        self.hung: dict[str, str] = {}
         self.restarts = 0
         self.broken: str | None = None
         self.recipes: dict[int, tuple[object, wire.Recipe]] = {}
+        self.functions: dict[str, _StudentFunction] = {}
+        self.time_limit: float | None = None
         self.n_started = 0
 
     # -- lifecycle -----------------------------------------------------------------------------
@@ -632,6 +651,9 @@ class _Session:
             raise Unavailable("an argument nested too deeply to send")
         if id(x) in self.recipes and self.recipes[id(x)][0] is x:
             return self.recipes[id(x)][1]
+        recipe = getattr(x, "__dict__", {}).get("_ddg_recipe")
+        if isinstance(recipe, wire.Recipe):
+            return recipe
         if isinstance(x, tuple) and not hasattr(type(x), "_fields"):
             return tuple(self._transport(i, depth + 1) for i in x)
         if isinstance(x, list):
@@ -640,62 +662,58 @@ class _Session:
             return {k: self._transport(v, depth + 1) for k, v in x.items()}
         return x
 
-    def call(self, name: str, args, kwargs, mesh=None, time_limit=None):
+    def time_limit_now(self) -> float:
         from ddglib import grading
 
-        where = f" on {mesh}" if mesh else ""
-        if name in self.hung:
-            raise grading.GradingError(
-                f"{name}{where}: not run, because {name} did not finish within {self.hung[name]} "
-                "earlier in this notebook (a loop that never ends?)."
-            )
+        if self.time_limit is not None:
+            return float(self.time_limit)
+        if self.plan.call_time_limit is not None:
+            return float(self.plan.call_time_limit)
+        return float(grading.DEFAULT_TIME_LIMIT)
+
+    def call(self, name: str, args, kwargs):
+        """Call the student's ``name`` in the worker: its result, or what it raised.
+
+        Raises what ``ddglib.grading`` expects of a student's function, so that its helpers
+        word the verdict as in the notebook: the student's own exception (by name, with the
+        line of the student's code), ``grading._TimeLimit`` past the time limit,
+        ``grading._ReferenceCalled`` when the code used a blocked reference, and
+        :class:`ProcessDied` when the worker died.
+        """
+        from ddglib import grading
+
         value = [list(self._transport(tuple(args))), self._transport(dict(kwargs))]
         _check_sendable(value)
         try:
             self.ensure()
         except _Broken as err:
-            raise grading.GradingError(f"{name}{where}: not run: {err}.") from None
-        limit = grading.DEFAULT_TIME_LIMIT if time_limit is None else float(time_limit)
-        if self.plan.call_time_limit is not None and time_limit is None:
-            limit = float(self.plan.call_time_limit)
+            raise ProcessDied(f"not run: {err}") from None
+        limit = self.time_limit_now()
         assert self.worker is not None
         try:
             self.worker.send({"op": "call", "name": name}, value, has_value=True)
             reply = self.worker.receive(min(limit, self._left()) + 2)
         except TimeoutError:
-            self.hung[name] = f"{limit:g} s"
             self._restart_after_failure()
-            raise grading.GradingError(
-                f"{name}{where} did not finish within {limit:g} s (a loop that never ends, or far "
-                "too slow?)."
-            ) from None
+            raise grading._TimeLimit() from None
         except _WorkerGone:
             rc = self.worker.returncode()
             self._restart_after_failure()
-            how = describe_exit(rc, self.use_bwrap, "the process running your code")
-            raise grading.GradingError(f"{name}{where}: {how} while it ran.") from None
+            how = describe_exit(rc, self.use_bwrap, "the process running this code")
+            raise ProcessDied(how) from None
         except wire.FrameError as err:
             self._restart_after_failure()
-            raise grading.GradingError(
-                f"{name}{where} sent back something unreadable: {err}."
-            ) from None
+            raise ProcessDied(f"it sent back something unreadable ({err})") from None
         self.worker.clean_up_strays()
         op = reply.get("op")
         if op == "result":
-            result = reply.get("value")
-            bad = _first_rejected(result)
-            if bad is not None:
-                raise grading.GradingError(
-                    f"{name}{where} returned {_article(bad.type_name)}, which the grader cannot "
-                    "check: return numbers or numpy arrays (or tuples or lists of them)."
-                )
-            return result
+            return _opaque_rejected(reply.get("value"))
         if op == "raised":
-            raise _raised_error(name, where, reply)
-        raise grading.GradingError(f"{name}{where}: unexpected answer from the worker.")
+            raise _student_exception(reply)
+        raise ProcessDied("the worker gave an unexpected answer")
 
     def get(self, name: str):
-        """The student's top-level ``name``: ("missing" | "callable" | "value", value)."""
+        """The student's top-level ``name``: ("missing" | "callable" | "value", value, module)."""
         try:
             self.ensure()
             assert self.worker is not None
@@ -704,12 +722,31 @@ class _Session:
         except (_Broken, TimeoutError, _WorkerGone, wire.FrameError):
             if self.worker is not None:
                 self._restart_after_failure()
-            return "missing", None
-        return str(reply.get("kind")), reply.get("value")
+            return "missing", None, None
+        value = _opaque_rejected(reply.get("value"))
+        return str(reply.get("kind")), value, reply.get("module")
+
+    def resolve(self, name: str, ns: dict) -> None:
+        """Put the student's ``name`` into the replay's namespace ``ns`` (if the student has it)."""
+        if name in ns and not isinstance(ns[name], _StudentFunction):
+            return
+        if name in self.functions:
+            ns[name] = self.functions[name]
+            return
+        kind, value, module = self.get(name)
+        if kind == "callable":
+            self.functions[name] = _StudentFunction(self, name, module)
+            ns[name] = self.functions[name]
+        elif kind == "value":
+            ns[name] = value
 
 
 class _Broken(Exception):
     pass
+
+
+class ProcessDied(Exception):
+    """The worker running the student's code died (or hung) while a call ran."""
 
 
 def _tail(path: Path, n: int = 600) -> str:
@@ -720,19 +757,23 @@ def _tail(path: Path, n: int = 600) -> str:
     return f": {text[-n:]}" if text else ""
 
 
-def _article(type_name: str) -> str:
-    return ("an " if type_name[:1].lower() in "aeiou" else "a ") + type_name
+def _opaque(type_name: str):
+    """A behaviourless stand-in for an object the worker could not send (named like it)."""
+    module, _, name = type_name.rpartition(".")
+    name = name if name.isidentifier() else "object"
+    cls = type(name, (), {"__module__": module or "builtins", "__slots__": ()})
+    return cls()
 
 
-def _first_rejected(x, depth=0):
+def _opaque_rejected(x, depth=0):
     if isinstance(x, wire.Rejected):
-        return x
-    if depth < 30 and isinstance(x, (tuple, list)):
-        for i in x:
-            r = _first_rejected(i, depth + 1)
-            if r is not None:
-                return r
-    return None
+        return _opaque(x.type_name)
+    if depth < 30 and isinstance(x, list):
+        return [_opaque_rejected(i, depth + 1) for i in x]
+    if depth < 30 and isinstance(x, tuple) and any(isinstance(i, wire.Rejected) for i in x):
+        items = [_opaque_rejected(i, depth + 1) for i in x]
+        return type(x)(*items) if hasattr(type(x), "_fields") else tuple(items)
+    return x
 
 
 def _check_sendable(value) -> None:
@@ -755,105 +796,82 @@ def _check_sendable(value) -> None:
     walk(tree)
 
 
-def _raised_error(name: str, where: str, reply: dict):
-    """The exception the replay raises for a student's function that raised in the worker."""
+def _student_exception(reply: dict) -> BaseException:
+    """The exception the student's function raised in the worker, rebuilt here by name."""
     from ddglib import grading
+    from ddglib.validation import DDGInputError
 
     ename = str(reply.get("ename", "Exception"))[:100]
-    evalue = str(reply.get("evalue", ""))[:4000]
     if reply.get("blocked") or ename == "ReferenceBlocked":
-        dotted = str(reply.get("blocked") or "the ddglib reference")
-        return grading.GradingError(grading._reference_message(name, dotted, where))
+        return grading._ReferenceCalled(str(reply.get("blocked") or "the ddglib reference"))
+    message = str(reply.get("evalue", ""))[:4000] + str(reply.get("where", ""))[:500]
     if ename == "NotDefined":
-        return grading.GradingError(
-            f"no function named {name!r} is defined in the notebook. Run the cell where you "
-            f"define it (keep the name {name!r} and its arguments as given), then run this test "
-            "again."
-        )
-    if ename == "NotImplementedError":
-        return grading.GradingError(
-            f"{name} is not implemented yet: it raises NotImplementedError. Replace the "
-            "`raise NotImplementedError()` line with your code."
-        )
-    line = str(reply.get("where", ""))[:500]
-    return grading.GradingError(f"{name}{where} raised {ename}: {evalue}{line}")
+        return NameError(f"name {reply.get('evalue')!r} is not defined")
+    if ename == "DDGInputError":
+        return DDGInputError(message)
+    builtin = getattr(builtins, ename, None)
+    if isinstance(builtin, type) and issubclass(builtin, Exception):
+        with contextlib.suppress(Exception):
+            return builtin(message)
+    base = ValueError if reply.get("is_value_error") else Exception
+    name = ename if ename.isidentifier() else "Error"
+    return type(name, (base,), {"__module__": "builtins"})(message)
 
 
 class _StudentFunction:
     """Stands in the replay's namespace for a function the student defines in the worker."""
 
-    def __init__(self, session: _Session, name: str):
+    def __init__(self, session: _Session, name: str, module: str | None = None):
         self.session, self.name = session, name
-        self.__name__ = name
+        self.__name__ = self.__qualname__ = name
+        # ddglib.grading.student() refuses the library's own functions by their module
+        self.__module__ = module if isinstance(module, str) else "__main__"
 
     def __call__(self, *args, **kwargs):
-        from ddglib import grading
-        from ddglib.validation import DDGInputError
-
-        try:
-            return self.session.call(self.name, args, kwargs)
-        except grading.GradingError as err:
-            text = str(err)
-            marker = f"{self.name} raised "
-            if text.startswith(marker):
-                ename = text[len(marker) :].split(":", 1)[0]
-                exc = getattr(builtins, ename, None)
-                if ename == "DDGInputError":
-                    raise DDGInputError(text) from None
-                if isinstance(exc, type) and issubclass(exc, Exception):
-                    raise exc(text) from None
-            raise
+        return self.session.call(self.name, args, kwargs)
 
 
 # ---------------------------------------------------------------------------------------------
-# the replay's namespace: ddglib.grading routed to the worker
+# the replay's namespace: ddglib.grading's own helpers, the student's functions in the worker
 # ---------------------------------------------------------------------------------------------
 
+# Defined in the replay's namespace, so that ddglib.grading, which looks the student's function
+# up in its caller's globals, finds the stand-ins there.
+_WRAPPERS = """
+def call(name, *args, time_limit=None, **kwargs):
+    __regrade__.prepare(name, globals(), time_limit)
+    return __grading__.call(name, *args, time_limit=time_limit, **kwargs)
 
-def _grading_proxy(session: _Session):
+
+def compare(name, *args, time_limit=None, **kwargs):
+    __regrade__.prepare(name, globals(), time_limit)
+    return __grading__.compare(name, *args, time_limit=time_limit, **kwargs)
+
+
+def student(name, namespace=None):
+    __regrade__.prepare(name, globals(), None)
+    return __grading__.student(name, namespace if namespace is not None else globals())
+"""
+
+
+class _Hooks:
+    def __init__(self, session: _Session):
+        self.session = session
+
+    def prepare(self, name, ns, time_limit):
+        self.session.time_limit = time_limit
+        self.session.resolve(str(name), ns)
+
+
+def _grading_proxy(session: _Session, ns: dict):
     from ddglib import grading
 
     mod = types.ModuleType("ddglib.grading")
     mod.__dict__.update({k: v for k, v in vars(grading).items() if not k.startswith("__")})
-
-    def call(name, *args, mesh=None, time_limit=None, **kwargs):
-        return session.call(name, args, kwargs, mesh, time_limit)
-
-    def compare(
-        name,
-        *args,
-        mesh=None,
-        rtol=1e-7,
-        atol=1e-10,
-        sign=None,
-        item=None,
-        time_limit=None,
-        fields=None,
-        **kwargs,
-    ):
-        import ddglib as real
-
-        expected = getattr(real, name)(*copy.deepcopy(args), **copy.deepcopy(kwargs))
-        got = session.call(name, args, kwargs, mesh, time_limit)
-        grading._compare_value(
-            got,
-            expected,
-            what=name,
-            mesh=mesh,
-            rtol=rtol,
-            atol=atol,
-            sign=sign,
-            item=item,
-            fields=fields,
-        )
-
-    def student(name, namespace=None):
-        return _StudentFunction(session, name)
-
-    def forbid(*names):
-        return None  # read from the test cells in advance (see load_plan)
-
-    mod.call, mod.compare, mod.student, mod.forbid = call, compare, student, forbid
+    ns["__regrade__"], ns["__grading__"] = _Hooks(session), grading
+    exec(compile(_WRAPPERS, "<regrade>", "exec"), ns)
+    for name in ("call", "compare", "student"):
+        setattr(mod, name, ns.pop(name))
     return mod
 
 
@@ -882,6 +900,8 @@ class _RecordingDdglib(types.ModuleType):
                             name, session._transport(args), session._transport(kwargs)
                         )
                         session.recipes[id(out)] = (out, recipe)
+                        with contextlib.suppress(AttributeError, TypeError):
+                            out._ddg_recipe = recipe  # deep copies keep it
                 return out
 
             recorded.__name__ = name
@@ -901,9 +921,15 @@ def _plain(x, depth=0) -> bool:
 
 
 def _namespace(session: _Session, plan_nb: NotebookPlan) -> dict:
-    grading_mod = _grading_proxy(session)
-    ddg = _RecordingDdglib(session, grading_mod)
+    from ddglib import grading
+
+    grading._HUNG.clear()  # keyed by object ids: stale across submissions
+    grading._FORBIDDEN.clear()
     real_import = builtins.__import__
+    b = dict(vars(builtins))
+    ns = {"__builtins__": b, "__name__": "__regrade__"}
+    grading_mod = _grading_proxy(session, ns)
+    ddg = _RecordingDdglib(session, grading_mod)
 
     def hooked(name, globals=None, locals=None, fromlist=(), level=0):
         mod = real_import(name, globals, locals, fromlist, level)
@@ -914,12 +940,10 @@ def _namespace(session: _Session, plan_nb: NotebookPlan) -> dict:
                 return ddg
         return mod
 
-    b = dict(vars(builtins))
     b["__import__"] = hooked
-    ns = {"__builtins__": b, "__name__": "__regrade__"}
     exec(compile(plan_nb.setup, "<instructor imports>", "exec"), ns)
     for fn in plan_nb.graded_functions:
-        ns[fn] = _StudentFunction(session, fn)
+        session.resolve(fn, ns)
     return ns
 
 
@@ -1066,12 +1090,8 @@ def _replay(session: _Session, plan: AssignmentPlan, plan_nb: NotebookPlan) -> l
             code = compile(t.source, f"<test cell {t.grade_id}>", "exec")
             missing_instructor = []
             for name in sorted(_free_names(t.source) - set(ns)):
-                kind, value = session.get(name)
-                if kind == "callable":
-                    ns[name] = _StudentFunction(session, name)
-                elif kind == "value":
-                    ns[name] = value
-                elif name in plan_nb.instructor_names:
+                session.resolve(name, ns)
+                if name not in ns and name in plan_nb.instructor_names:
                     missing_instructor.append(name)
             if missing_instructor:
                 raise Unavailable(
@@ -1087,7 +1107,7 @@ def _replay(session: _Session, plan: AssignmentPlan, plan_nb: NotebookPlan) -> l
         except grading.GradingError as err:
             out.append(RegradeCell(plan_nb.name, t.grade_id, t.points, 0.0, "fail", _one_line(err)))
             continue
-        except Exception as err:
+        except Exception as err:  # an assert, or an error in the test's own code on bad data
             text = f"{type(err).__name__}: {err}"
             out.append(
                 RegradeCell(plan_nb.name, t.grade_id, t.points, 0.0, "fail", _one_line(text))
