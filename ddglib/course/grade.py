@@ -268,14 +268,18 @@ def grade_student(job: StudentJob) -> StudentResult:
         with (course_dir / glue.CONFIG_NAME).open("a", encoding="utf-8") as fh:
             fh.write("\n".join(lines) + "\n")
     regrading = _Regrade(job, dest, course_dir) if job.regrade is not None else None
-    run = glue.run_isolated(
-        course_dir, job.assignment, time_limit=job.time_limit, make_feedback=False
-    )
+    in_process = job.sandbox is not None  # the kernel is the sandboxed part: see _autograde_here
+    if in_process:
+        run = _autograde_here(course_dir, job.assignment, job.time_limit)
+    else:
+        run = glue.run_isolated(
+            course_dir, job.assignment, time_limit=job.time_limit, make_feedback=False
+        )
     (course_dir / "grading-output.log").write_text(run.log, encoding="utf-8")
     regraded = regrading.result() if regrading is not None else None
     scores = glue.read_scores(course_dir / "gradebook.db", job.assignment, [job.student_id])
     autograded = course_dir / "autograded" / job.student_id / job.assignment
-    graded = not run.timed_out and job.student_id in scores and autograded.is_dir()
+    graded = (in_process or not run.timed_out) and job.student_id in scores and autograded.is_dir()
     cells = scores.get(job.student_id, []) if graded else []
     nb_auto = {(c.notebook, c.grade_id): c.score for c in cells if c.kind == "auto"}
     deaths = integrity.read_kernel_status(status_file) if graded else {}
@@ -296,7 +300,7 @@ def grade_student(job: StudentJob) -> StudentResult:
     res.score = res.auto_score + sum(c["score"] for c in res.cells if c["kind"] == "manual")
     res.needs_manual_grading = any(c["needs_manual_grade"] for c in res.cells)
     by_regrade = " (the regrade scored what it could)" if regrade_ran else ""
-    if run.timed_out:
+    if run.timed_out and not graded:
         return done(
             TIMEOUT,
             f"grading took longer than {job.time_limit:g} s and was stopped "
@@ -320,17 +324,57 @@ def grade_student(job: StudentJob) -> StudentResult:
             if leaked:
                 page.unlink()
                 notes.append(f"feedback {page.name} withheld: it showed hidden test code")
+    parts = []
+    for nb_name, d in deaths.items():
+        where = d.get("grade_id") or f"cell {d.get('cell_index')}"
+        later = [c for c in combined.cells if c.notebook == nb_name and c.source == "regrade"]
+        parts.append(
+            f"{d.get('description', 'the kernel died')} in {where} of {nb_name}.ipynb"
+            + (f"; the regrade scored the {len(later)} test cells after it" if later else "")
+        )
+    if run.timed_out or any(d.get("stopped") for d in deaths.values()):
+        return done(TIMEOUT, "; ".join(parts) or f"grading took longer than {job.time_limit:g} s")
     if deaths:
-        parts = []
-        for nb_name, d in deaths.items():
-            where = d.get("grade_id") or f"cell {d.get('cell_index')}"
-            later = [c for c in combined.cells if c.notebook == nb_name and c.source == "regrade"]
-            parts.append(
-                f"{d.get('description', 'the kernel died')} in {where} of {nb_name}.ipynb"
-                + (f"; the regrade scored the {len(later)} test cells after it" if later else "")
-            )
         return done(KERNEL_DIED, "; ".join(parts))
     return done(GRADED)
+
+
+def _autograde_here(course_dir: Path, assignment: str, time_limit: float) -> glue.IsolatedRun:
+    """nbgrader autograde in this process, its sandboxed kernels killed past ``time_limit``.
+
+    Student code runs only in the sandboxed kernel, so nbgrader itself needs no process of its
+    own (starting one costs seconds of imports per student); a kernel that outlives the limit
+    is killed and the cells it had not run are left to the regrade.
+    """
+    from .kernel import stop_all_kernels
+
+    logfile = Path(course_dir) / "grading.log"
+    fired = threading.Event()
+
+    def stop():
+        fired.set()
+        stop_all_kernels(f"stopped: grading took longer than {time_limit:g} s")
+
+    timer = threading.Timer(time_limit, stop)
+    timer.daemon = True
+    start = time.monotonic()
+    timer.start()
+    try:
+        ok = glue.autograde(Path(course_dir), assignment, "*", logfile)
+    except Exception as err:  # nbgrader's own failure: the submission is scored by the regrade
+        ok = False
+        with open(logfile, "a", encoding="utf-8") as fh:
+            fh.write(f"[ERROR] autograde failed: {type(err).__name__}: {err}\n")
+    finally:
+        timer.cancel()
+    text = logfile.read_text(encoding="utf-8", errors="replace") if logfile.exists() else ""
+    return glue.IsolatedRun(
+        returncode=0 if ok else 1,
+        seconds=time.monotonic() - start,
+        timed_out=fired.is_set(),
+        log=text,
+        autograde_ok=ok,
+    )
 
 
 class _Regrade:

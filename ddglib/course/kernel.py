@@ -25,6 +25,7 @@ import json
 import os
 import signal
 import tempfile
+import weakref
 from pathlib import Path
 
 import nbformat
@@ -38,6 +39,7 @@ from . import sandbox as sb
 __all__ = [
     "SandboxedKernelManager",
     "SandboxedExecute",
+    "stop_all_kernels",
     "describe_exit",
     "course_config_lines",
     "KERNEL_STATUS_FILE",
@@ -121,9 +123,11 @@ class SandboxedKernelManager(AsyncKernelManager):
         return self._sandbox.command(cmd)
 
     _watch: sb.StrayWatch | None = None
+    stopped_because: str | None = None
 
     async def _async_launch_kernel(self, kernel_cmd, **kw):
         await super()._async_launch_kernel(kernel_cmd, **kw)
+        _LIVE.add(self)
         pid = getattr(self.provisioner, "pid", None)
         if pid is not None:
             if self._watch is not None:
@@ -178,6 +182,20 @@ class SandboxedKernelManager(AsyncKernelManager):
         with contextlib.suppress(Exception):
             return proc.poll()
         return None
+
+
+_LIVE: weakref.WeakSet = weakref.WeakSet()
+
+
+def stop_all_kernels(reason: str) -> int:
+    """Kill every sandboxed kernel this process started (a time limit ran out); return how
+    many. The cell running in each ends as if the kernel died, with ``reason`` as the cause."""
+    n = 0
+    for km in list(_LIVE):
+        km.stopped_because = reason
+        km.kill_now()
+        n += 1
+    return n
 
 
 def _error_output(ename: str, evalue: str):
@@ -283,17 +301,22 @@ class SandboxedExecute(Execute):
                 km.kill_now()  # it ignores interrupts: stop it, and its processes, for good
             rc = km.returncode() if isinstance(km, SandboxedKernelManager) else None
             use_bwrap = bool(getattr(km, "use_bwrap", False))
-            description = (
-                "the kernel stopped responding (it went on running after the cell timeout and "
-                "the interrupt)"
-                if hung
-                else describe_exit(rc, use_bwrap)
-            )
+            stopped = getattr(km, "stopped_because", None)
+            if stopped:
+                description = stopped
+            elif hung:
+                description = (
+                    "the kernel stopped responding (it went on running after the cell timeout "
+                    "and the interrupt)"
+                )
+            else:
+                description = describe_exit(rc, use_bwrap)
             self._death = {
                 "cell_index": index,
                 "grade_id": cell.get("metadata", {}).get("nbgrader", {}).get("grade_id"),
                 "returncode": None if hung else rc,
                 "description": description,
+                "stopped": bool(stopped),
                 "not_run": [],
             }
             self.log.error("The kernel died in cell %s: %s", index, description)
