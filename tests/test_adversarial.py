@@ -285,3 +285,71 @@ def test_unsandboxed_grading_says_so_once(monkeypatch):
     sb.announce(said.append)
     assert len(said) == 1 and "NOT sandboxed" in said[0]
     monkeypatch.setattr(sb, "_AVAILABILITY", None)
+
+
+# ---------------------------------------------------------------------------------------------
+# the regrade on its own, for every assignment: it agrees with the notebooks' tests
+# ---------------------------------------------------------------------------------------------
+
+from ddglib.course import regrade as rg  # noqa: E402
+from ddglib.course.layout import Course  # noqa: E402
+
+COURSE = Course(ROOT)
+BLOCKED_WORDS = ("calls ddglib.", "calls igl.")
+
+
+def _regrade_all(assignment: str, work: Path) -> dict:
+    """Regrade the solution, the unchanged release and each typical mistake of ``assignment``."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    plan = rg.load_plan(COURSE.source / assignment, assignment)
+    files = rg.prepare_worker_files(plan, work / "files")
+    sources = {p.stem: nbs.read(p) for p in COURSE.source_notebooks(assignment)}
+    released = {n: nbs.read(COURSE.release / assignment / f"{n}.ipynb") for n in sources}
+    filled = {n: nbs.filled_submission(released[n], sources[n]) for n in sources}
+    subs = {"solution": (filled, None), "release": (released, None)}
+    for m in nbs.load_mistakes(COURSE.mistakes_dir / f"{assignment}.toml"):
+        target = m.notebook or next(iter(sources))
+        books = {n: nbs.apply_mistake(nb, m) if n == target else nb for n, nb in filled.items()}
+        subs[m.name] = (books, m.lose)
+
+    def one(item):
+        name, (books, _) = item
+        paths = {}
+        for n, nb in books.items():
+            paths[n] = work / "subs" / name / f"{n}.ipynb"
+            nbs.write(nb, paths[n])
+        return name, rg.regrade(
+            plan, files, paths, work / "runs" / name, use_bwrap=SANDBOXED, exclude=[ROOT]
+        )
+
+    with ThreadPoolExecutor(max_workers=2) as pool:
+        results = dict(pool.map(one, subs.items()))
+    return {"plan": plan, "results": results, "lose": {k: v[1] for k, v in subs.items()}}
+
+
+@pytest.mark.parametrize("assignment", COURSE.assignments())
+def test_regrade_agrees_with_the_notebook_tests(assignment, tmp_path):
+    """The solution passes every test cell in the regrade, the unchanged release none, and each
+    typical mistake loses the cells its description names. The regrade may take more: there
+    every function of the assignment is blocked, so a delegating function also fails the tests
+    of the functions built on it (those cells must say so)."""
+    got = _regrade_all(assignment, tmp_path)
+    n_tests = len(got["plan"].test_cells)
+    assert n_tests > 0
+    solution = got["results"]["solution"]
+    failing = [
+        f"{c.grade_id}: {c.status} {c.message}" for c in solution.cells if c.status != "pass"
+    ]
+    assert not failing, f"{assignment}: the solution fails in the regrade: {failing}"
+    assert got["results"]["release"].score == 0
+    for name, lose in got["lose"].items():
+        if lose is None:
+            continue
+        cells = {c.grade_id: c for c in got["results"][name].cells}
+        lost = {g for g, c in cells.items() if c.status != "pass"}
+        assert set(lose) <= lost, f"{assignment}/{name}: loses {sorted(lost)}, expected {lose}"
+        for gid in lost - set(lose):
+            assert any(w in cells[gid].message for w in BLOCKED_WORDS), (
+                f"{assignment}/{name}: {gid} also fails in the regrade: {cells[gid].message}"
+            )

@@ -901,7 +901,9 @@ class _RecordingDdglib(types.ModuleType):
                         )
                         session.recipes[id(out)] = (out, recipe)
                         with contextlib.suppress(AttributeError, TypeError):
-                            out._ddg_recipe = recipe  # deep copies keep it
+                            # deep copies (ddglib.grading copies arguments) keep it; frozen
+                            # dataclasses too
+                            object.__setattr__(out, "_ddg_recipe", recipe)
                 return out
 
             recorded.__name__ = name
