@@ -396,7 +396,8 @@ def mean_curvature_normal(V, F) -> np.ndarray:
     -----
     ``L`` is :func:`ddglib.cotan_laplacian` (integrated, negative semi-definite) and ``M`` the
     mixed :func:`ddglib.mass_matrix`, so ``M⁻¹ L V ≈ Δx = −2 H n``. The integrated vector
-    ``−½ L V`` is the gradient of the total surface area with respect to the vertex positions.
+    ``−½ L V`` is ``H n`` times the cell area; the gradient of the total surface area with respect
+    to the vertex positions is ``−L V``, twice it.
     Independent of the face orientation: flipping every face leaves it unchanged.
 
     References
