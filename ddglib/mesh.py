@@ -716,20 +716,33 @@ def require_disk(V, F) -> tuple[np.ndarray, np.ndarray]:
     ddglib.validation.DDGInputError: the mesh is not a disk: it has no boundary (a closed
     surface of genus 0); cut it open first
     """
+    V, F, _ = _disk_and_boundary(V, F)
+    return V, F
+
+
+def _disk_and_boundary(V, F) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """:func:`require_disk`'s checks, each done once; also returns the boundary loop.
+
+    Once the mesh is known to be a connected, consistently oriented manifold, its genus follows
+    from χ and the number of boundary loops alone (no second pass through :func:`_genus`).
+    """
     V, F = as_mesh(V, F)
     t = _topology(F)
     _check_edge_manifold(t)
     _check_vertex_manifold(t, V.shape[0])
     _check_orientation(t)
-    labels = _component_labels(t)
-    n_comp = int(labels.max()) + 1
+    m = F.shape[0]
+    face_edge = sparse.coo_matrix(
+        (np.ones(3 * m), (t.he_face, m + t.he_edge)), shape=(m + t.E.shape[0],) * 2
+    )
+    n_comp, _ = csgraph.connected_components(face_edge, directed=False)
     if n_comp > 1:
         raise DDGInputError(
             f"the mesh is not a disk: it has {n_comp} connected components "
             "(see connected_components(F)); keep one of them"
         )
     loops = _boundary_loops(t)
-    g = _genus(t)
+    g = (2 - _euler(t) - len(loops)) // 2
     if not loops:
         raise DDGInputError(
             f"the mesh is not a disk: it has no boundary (a closed surface of genus {g}); "
@@ -746,4 +759,4 @@ def require_disk(V, F) -> tuple[np.ndarray, np.ndarray]:
             f"the mesh is not a disk: it has one boundary loop but genus {g} > 0 (a handle); "
             "cut the handles open first"
         )
-    return V, F
+    return V, F, loops[0]

@@ -32,7 +32,7 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from .mesh import boundary_loops, require_disk
+from .mesh import _disk_and_boundary
 from .operators import cotan_laplacian, dirichlet_energy, uniform_laplacian
 from .validation import DDGInputError, as_mesh, as_vertices, check_choice
 
@@ -62,7 +62,7 @@ def _disk(V, F) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     counter-clockwise onto a circle gives positively oriented triangles.
     """
     V, F = as_mesh(V, F, nondegenerate=True)
-    V, F = require_disk(V, F)
+    V, F, loop = _disk_and_boundary(V, F)
     used = np.zeros(V.shape[0], dtype=bool)
     used[F.ravel()] = True
     if not used.all():
@@ -71,7 +71,7 @@ def _disk(V, F) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
             f"V has {int((~used).sum())} vertex(es) that no face uses (first is {first}); they "
             "have no place in a parametrization: drop them with remove_unreferenced(V, F)"
         )
-    return V, F, boundary_loops(F)[0]
+    return V, F, loop
 
 
 def _circle(V, loop, spacing) -> np.ndarray:
@@ -87,15 +87,15 @@ def _circle(V, loop, spacing) -> np.ndarray:
 
 
 def _factorize(A, what: str):
-    """Sparse LU of a symmetric definite system matrix, with symmetric ordering and pivots.
+    """Sparse LU of a symmetric (or Hermitian) definite matrix, symmetric ordering and pivots.
 
-    Every system here is a Laplacian or the conformal form restricted to the free vertices:
-    symmetric, and definite once the boundary or the pins are fixed (the Dirichlet and
-    conformal energies vanish only on the constants and the similarities). Such a matrix needs
-    no row pivoting, so SuperLU is told to keep the diagonal pivots (``SymmetricMode``) and to
-    order by minimum degree on the graph of ``A`` (``A + Aᵀ``) instead of its default column
-    ordering for ``AᵀA``. On a 100k-vertex disk that halves the fill and the factorization time
-    of the harmonic map, and of LSCM's twice as large system.
+    Every system here is a Laplacian or the (complex Hermitian) conformal form restricted to
+    the free vertices: symmetric, and definite once the boundary or the pins are fixed (the
+    Dirichlet and conformal energies vanish only on the constants and the similarities). Such
+    a matrix needs no row pivoting, so SuperLU is told to keep the diagonal pivots
+    (``SymmetricMode``) and to order by minimum degree on the graph of ``A`` (``A + Aᵀ``)
+    instead of its default column ordering for ``AᵀA``. On a 100k-vertex disk that halves the
+    fill and the factorization time.
     """
     try:
         return spla.splu(
@@ -280,6 +280,20 @@ def _conformal_form(V, F, loop) -> sp.csr_matrix:
     return (sp.block_diag([-0.5 * L, -0.5 * L], format="csr") - _area_form(loop, n)).tocsr()
 
 
+def _conformal_form_complex(V, F, loop) -> sp.csr_matrix:
+    """Hermitian ``H`` (n, n) with ``z^H H z = E_C``, the conformal energy of ``z = u + i v``.
+
+    With ``A(u, v) = u^T S v``, ``S`` the antisymmetric boundary matrix (``S[i, j] = 1/2`` on
+    each loop edge i -> j), ``z^H (i S) z = -2 u^T S v``, so ``H = -L/2 + i S/2``: the same
+    energy as :func:`_conformal_form` in half the unknowns.
+    """
+    n = V.shape[0]
+    L = cotan_laplacian(V, F)
+    i, j = loop, np.roll(loop, -1)
+    S = sp.coo_matrix((np.full(i.size, 0.5), (i, j)), shape=(n, n)).tocsr()
+    return (-0.5 * L + 0.5j * (S - S.T)).tocsr()
+
+
 def _farthest_pair(P: np.ndarray) -> tuple[int, int]:
     """Indices of the two points of ``P`` farthest apart (exact, in row blocks)."""
     best, pair = -1.0, (0, min(1, P.shape[0] - 1))
@@ -337,11 +351,16 @@ def lscm(V, F, pinned=None, pinned_uv=None) -> np.ndarray:
     (per face :math:`\lvert\partial_{\bar z}f\rvert = (\sigma_1 - \sigma_2)/2`). It vanishes on
     translations and scales by :math:`|a|^2` under :math:`z \mapsto a z`, so one pin fixes the
     translation and a second keeps the map from collapsing to a point and fixes rotation and
-    scale; the free rows of :math:`Q x = 0` (the normal equations of the least-squares problem)
-    are solved with a sparse LU factorization. The boundary is free: it takes the shape that is
-    most conformal. Moving the pinned *positions* of the same two vertices moves the result by a
-    similarity; pinning *other* vertices changes it slightly on a curved mesh (the motivation
-    of Mullen et al.'s spectral variant). A planar or developable mesh is mapped to an exactly
+    scale. In the complex unknown :math:`z = u + i v` the energy is the Hermitian form
+    :math:`E_C = z^H H z`, :math:`H = -\tfrac12 L + \tfrac{i}{2} S` with :math:`S` the
+    antisymmetric matrix of the boundary edges (:math:`A(u, v) = u^\top S v`); Lévy et al.
+    also wrote the map in complex numbers. The free rows of :math:`H z = 0` (the normal
+    equations of the least-squares problem) are solved with one sparse LU factorization of an
+    n × n complex matrix instead of the equivalent 2n × 2n real one (less than half the time).
+    The boundary is free: it takes the shape that is most conformal. Moving the pinned
+    *positions* of the same two vertices moves the result by a similarity; pinning *other*
+    vertices changes it slightly on a curved mesh (the motivation of Mullen et al.'s spectral
+    variant). A planar or developable mesh is mapped to an exactly
     similar copy of itself (:math:`E_C = 0`) whatever the pins.
 
     ``igl.lscm(V, F, b, bc)`` minimises the same energy; with the same pins it gives the same UV.
@@ -409,18 +428,17 @@ def lscm(V, F, pinned=None, pinned_uv=None) -> np.ndarray:
             "pinned_uv puts every pinned vertex at the same point: the map would collapse"
         )
 
-    Q = _conformal_form(V, F, loop)
-    fixed = np.concatenate([pinned, pinned + n])
-    x_fixed = np.concatenate([pinned_uv[:, 0], pinned_uv[:, 1]])
-    free = np.ones(2 * n, dtype=bool)
-    free[fixed] = False
+    H = _conformal_form_complex(V, F, loop)
+    z_pinned = pinned_uv[:, 0] + 1j * pinned_uv[:, 1]
+    free = np.ones(n, dtype=bool)
+    free[pinned] = False
     free = np.flatnonzero(free)
-    x = np.zeros(2 * n)
-    x[fixed] = x_fixed
+    z = np.zeros(n, dtype=complex)
+    z[pinned] = z_pinned
     if free.size:
-        rhs = -(Q[free][:, fixed] @ x_fixed)
-        x[free] = _factorize(Q[free][:, free], "least-squares conformal map").solve(rhs)
-    return np.column_stack([x[:n], x[n:]])
+        rhs = -(H[free][:, pinned] @ z_pinned)
+        z[free] = _factorize(H[free][:, free], "least-squares conformal map").solve(rhs)
+    return np.column_stack([z.real, z.imag])
 
 
 def conformal_energy(V, F, UV) -> float:

@@ -62,13 +62,23 @@ def as_vertices(V, name: str = "V", dim: int | tuple[int, ...] = 3, allow_empty:
     if a.shape[0] == 0 and not allow_empty:
         raise DDGInputError(f"{name} is empty: shape {a.shape}")
     a = np.ascontiguousarray(a, dtype=np.float64)
-    finite = np.isfinite(a).all(axis=1)
-    if not finite.all():
+    # min and max propagate NaN and are inf where an entry is: two fast reductions, and the
+    # per-row search only when something is wrong
+    if not (np.isfinite(a.min(initial=0.0)) and np.isfinite(a.max(initial=0.0))):
+        finite = np.isfinite(a).all(axis=1)
         bad = int(np.flatnonzero(~finite)[0])
         raise DDGInputError(
             f"{name} has {int((~finite).sum())} row(s) with NaN or inf; first is row {bad}: {a[bad]}"
         )
     return a
+
+
+def _repeats_a_vertex(F: np.ndarray) -> bool:
+    """Whether some row of the (m, 3) int64 array ``F`` lists a vertex twice (a fast test)."""
+    for i, j in ((0, 1), (1, 2), (2, 0)):
+        if np.equal(F[:, i], F[:, j]).any():
+            return True
+    return False
 
 
 def as_faces(
@@ -102,7 +112,7 @@ def as_faces(
             f"{name} holds vertex index {hi}, but V has only {n_vertices} vertices "
             f"(valid indices are 0..{n_vertices - 1}); first bad face is row {row}: {a[row]}"
         )
-    if not allow_repeated:
+    if not allow_repeated and _repeats_a_vertex(a):
         rep = (a[:, 0] == a[:, 1]) | (a[:, 1] == a[:, 2]) | (a[:, 2] == a[:, 0])
         if rep.any():
             row = int(np.flatnonzero(rep)[0])
