@@ -243,6 +243,32 @@ def test_output_is_cut(graded):
     assert page.stat().st_size < plain.stat().st_size + 300_000
 
 
+def test_the_sandbox_runs_where_bubblewrap_is_installed():
+    """CI installs bubblewrap: there the sandboxed cases must run, not quietly drop out."""
+    why = sb.availability().reason
+    in_ci = os.environ.get("CI", "").strip().lower() in {"1", "true", "yes"}
+    if not SANDBOXED and not in_ci:
+        pytest.skip(f"the sandboxed cases are not graded here: {why}")
+    assert SANDBOXED, f"student code cannot be sandboxed in CI: {why}"
+
+
+@pytest.mark.skipif(not SANDBOXED, reason="bubblewrap does not work here")
+def test_what_lives_under_the_hosts_tmp_stays_visible(tmp_path):
+    """A checkout or virtual environment under /tmp: the sandbox's private /tmp must not hide it."""
+    import tempfile
+
+    with tempfile.TemporaryDirectory(dir="/tmp", prefix="ddg-visible-") as shared:
+        os.chmod(shared, 0o755)  # like a checkout: readable by the sandbox's user
+        (Path(shared) / "data.txt").write_text("seen")
+        box = sb.Sandbox(box=tmp_path / "box", uid=sb.sandbox_uid(), extra_readonly=[shared])
+        box.prepare()
+        code = f"print(open({str(Path(shared) / 'data.txt')!r}).read())"
+        out = subprocess.run(
+            box.command([sys.executable, "-c", code]), capture_output=True, text=True, timeout=60
+        )
+    assert out.returncode == 0 and out.stdout.strip() == "seen", out.stderr
+
+
 @pytest.mark.skipif(not SANDBOXED, reason="bubblewrap does not work here")
 def test_nothing_escaped_the_sandbox(graded):
     import ddglib

@@ -16,8 +16,9 @@ For each assignment:
     each typical wrong submission of ``tests/submissions/<assignment>.toml`` scores strictly
     between zero and full and loses its points exactly on the test cells the file names.
 ``feedback``
-    no feedback page shows hidden test code, and no test cell shows a value (nbgrader would
-    read a number left as a test cell's output as partial credit).
+    no feedback page shows hidden test code, no test cell shows a value (nbgrader would read a
+    number left as a test cell's output as partial credit), and where a wrong submission's
+    entry names ``error_image`` cells, its feedback page shows the error on the mesh there.
 
 All submissions of one assignment are autograded in one nbgrader run (one student id each) in a
 temporary course; assignments run in parallel on ``workers`` processes.
@@ -51,6 +52,33 @@ class CheckResult:
     def __str__(self) -> str:
         head = f"{'PASS' if self.ok else 'FAIL'}  {self.assignment}: {self.name}"
         return head + "".join(f"\n      - {d}" for d in self.details)
+
+
+def _missing_error_images(autograded: Path, feedback: Path, grade_ids: list[str]) -> list[str]:
+    """The cells of ``grade_ids`` that failed without an error image in the feedback page."""
+    pages = " ".join(p.read_text(encoding="utf-8") for p in feedback.glob("*.html"))
+    images = {}
+    for path in sorted(autograded.glob("*.ipynb")):
+        for cell in nbs.graded_cells(nbs.read(path)):
+            gid = nbs.nbgrader_meta(cell).get("grade_id")
+            outputs = cell.get("outputs", [])
+            failed = any(o.get("output_type") == "error" for o in outputs)
+            pngs = [
+                "".join(o["data"]["image/png"].split())
+                for o in outputs
+                if "image/png" in o.get("data", {})
+            ]
+            images[gid] = (failed, pngs)
+    problems = []
+    for gid in grade_ids:
+        failed, pngs = images.get(gid, (False, []))
+        if not failed:
+            problems.append(f"{gid} did not fail, so it shows no error image")
+        elif not pngs:
+            problems.append(f"{gid} failed without an image of the error on the mesh")
+        elif not any(png[:200] in pages for png in pngs):
+            problems.append(f"the feedback page does not show {gid}'s error image")
+    return problems
 
 
 def _scan_for_secrets(folder: Path, secrets: dict[str, set[str]]) -> list[str]:
@@ -288,6 +316,17 @@ def check_assignment(course: Course, assignment: str, workdir: Path) -> list[Che
         if sid == "solution":
             continue  # the solution notebook itself holds the hidden tests; it is no student's
         problems += [f"{sid}: {p}" for p in _scan_for_secrets(fb, fb_secrets)]
+    for m in mistakes:
+        sid = f"mistake-{m.name}"
+        if m.error_image and autograded_ok(sid):
+            problems += [
+                f"{m.name}: {p}"
+                for p in _missing_error_images(
+                    course_dir / "autograded" / sid / assignment,
+                    course_dir / "feedback" / sid / assignment,
+                    m.error_image,
+                )
+            ]
     add("feedback (no hidden test code in what students receive)", problems, start)
 
     for r in results:

@@ -198,6 +198,8 @@ class Mistake:
     notebook: str | None = None
     patches: list[dict] = field(default_factory=list)
     replace: dict[str, str] = field(default_factory=dict)
+    # test cells whose failure must show the error on the mesh in the feedback
+    error_image: list[str] = field(default_factory=list)
 
 
 def load_mistakes(path: Path) -> list[Mistake]:
@@ -214,6 +216,7 @@ def load_mistakes(path: Path) -> list[Mistake]:
                 notebook=m.get("notebook", default_nb),
                 patches=list(m.get("patch", [])),
                 replace=dict(m.get("replace", {})),
+                error_image=list(m.get("error_image", [])),
             )
         )
     return out

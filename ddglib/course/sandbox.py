@@ -296,6 +296,9 @@ class Sandbox:
         args += ["--unshare-uts", "--unshare-cgroup-try", "--hostname", "sandbox"]
         if not (hasattr(os, "geteuid") and os.geteuid() == 0):
             args += ["--unshare-user", "--disable-userns"]
+        # the private /tmp first: what is bound below may live under the host's /tmp (a
+        # virtual environment or a checkout there), and a later tmpfs would hide it
+        args += ["--tmpfs", "/tmp"]
         made: set[str] = {"/", "/tmp"}
 
         def parents(path: str) -> list[str]:
@@ -336,7 +339,7 @@ class Sandbox:
             args += ro(str(src), str(dst))
         for p in self.hide:
             args += ["--tmpfs", str(p), "--remount-ro", str(p)]
-        args += ["--proc", "/proc", "--dev", "/dev", "--tmpfs", "/tmp"]
+        args += ["--proc", "/proc", "--dev", "/dev"]
         box = str(self.box)
         args += [*parents(box), "--bind", box, box, "--chdir", box]
         return args
@@ -346,6 +349,8 @@ class Sandbox:
         cfg = {
             "rlimits": self.limits.rlimits(),
             "uid": self.uid if self.use_bwrap else None,
+            # bwrap's --die-with-parent does this for a sandbox
+            "die_with_parent": not self.use_bwrap and sys.platform.startswith("linux"),
             "cwd": str(self.box),
             "env": self.environment(),
             "mkdirs": [
@@ -367,6 +372,11 @@ _LAUNCHER = r"""
 import json, os, resource, sys
 cfg = json.loads(sys.argv[1])
 argv = sys.argv[3:]
+if cfg.get("die_with_parent"):
+    import ctypes, signal
+    ctypes.CDLL(None).prctl(1, int(signal.SIGKILL), 0, 0, 0)  # PR_SET_PDEATHSIG
+    if os.getppid() == 1:  # the grader died before the line above
+        sys.exit("sandbox: the grading process is gone")
 for d in cfg["mkdirs"]:
     os.makedirs(d, exist_ok=True)
 uid = cfg.get("uid")
