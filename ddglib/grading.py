@@ -226,6 +226,26 @@ def _trap_fired(dotted: str):
     raise _ReferenceCalled(dotted)
 
 
+_NO_TRAPS = threading.local()
+
+
+@contextlib.contextmanager
+def _without_traps():
+    """Call the student's functions without trapping the library, in this thread.
+
+    For the integrity regrade's trusted process: the student's functions run in a separate
+    worker that has no reference functions at all, so there is nothing to trap here, and
+    swapping code objects (process-wide) would trap the reference computations of regrades
+    running in other threads.
+    """
+    before = getattr(_NO_TRAPS, "on", False)
+    _NO_TRAPS.on = True
+    try:
+        yield
+    finally:
+        _NO_TRAPS.on = before
+
+
 @contextlib.contextmanager
 def _traps(name: str, student_globals: dict):
     """Make the library functions the student must not call raise while the block runs.
@@ -234,6 +254,9 @@ def _traps(name: str, student_globals: dict):
     student holds it, runs the trap); a compiled function (libigl) is replaced in every module
     dictionary of its package and in the notebook's names.
     """
+    if getattr(_NO_TRAPS, "on", False):
+        yield
+        return
     targets = {f"ddglib.{name}", *(_EQUIVALENTS.get(name, ())), *_FORBIDDEN}
     swapped: list[tuple[object, object]] = []
     patched: list[tuple[dict, str, object]] = []

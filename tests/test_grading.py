@@ -216,6 +216,35 @@ def test_a_function_that_calls_libigl_instead_fails(monkeypatch):
     assert igl.cotmatrix(V_TET, F_TET).shape == (4, 4)
 
 
+def test_threads_without_traps_leave_the_library_alone(monkeypatch):
+    """The regrade's threads call student functions with traps off; no code object is swapped."""
+    import threading
+
+    original = ddglib.face_areas.__code__
+    seen = []
+
+    def proxy(V, F):  # the regrade's stand-in: the real work happens in another process
+        seen.append(ddglib.face_areas.__code__ is original)
+        return ddglib.face_areas(V, F)
+
+    monkeypatch.setitem(globals(), "face_areas", proxy)
+
+    def regrade():
+        with G._without_traps():
+            for _ in range(50):
+                G.compare("face_areas", V_TET, F_TET)
+
+    threads = [threading.Thread(target=regrade) for _ in range(2)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert seen and all(seen)
+    assert ddglib.face_areas.__code__ is original
+    with pytest.raises(G.GradingError, match="calls ddglib.face_areas"):  # traps on again
+        G.compare("face_areas", V_TET, F_TET)
+
+
 def test_other_library_functions_stay_usable(monkeypatch):
     def uses_library_normals(V, F):
         n = ddglib.face_normals(V, F)  # allowed: it is not the function being written

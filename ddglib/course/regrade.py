@@ -1100,7 +1100,8 @@ def _replay(session: _Session, plan: AssignmentPlan, plan_nb: NotebookPlan) -> l
                     f"the test uses {', '.join(missing_instructor)} from an instructor cell "
                     "that the regrade does not run"
                 )
-            exec(code, ns)
+            with grading._without_traps():  # the worker blocks the references itself
+                exec(code, ns)
         except Unavailable as err:
             out.append(
                 RegradeCell(plan_nb.name, t.grade_id, t.points, 0.0, "unavailable", _one_line(err))
