@@ -22,7 +22,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from .mesh import boundary_vertex_mask
+from .mesh import _boundary_vertex_mask
 from .operators import _blocks, _CornerSums, _cross, _dot, _Geometry, _unit_normals, _vertex_sums
 from .validation import DDGInputError, as_mesh, check_choice
 
@@ -88,7 +88,7 @@ def _sums(V: np.ndarray, F: np.ndarray, *names: str) -> dict[str, np.ndarray]:
 
 
 def _angle_defect(V: np.ndarray, F: np.ndarray, angle_sum: np.ndarray) -> np.ndarray:
-    full = np.where(boundary_vertex_mask(F, V.shape[0]), np.pi, 2.0 * np.pi)
+    full = np.where(_boundary_vertex_mask(F, V.shape[0]), np.pi, 2.0 * np.pi)
     return np.where(angle_sum > 0, full - angle_sum, 0.0)  # angle_sum is 0 only where unused
 
 

@@ -362,7 +362,8 @@ def boundary_vertex_mask(F, n) -> np.ndarray:
     Notes
     -----
     One sort of the 3m undirected edge keys ``min * n + max``: a key that occurs once is a
-    boundary edge. Edges in three or more faces are not boundary edges (see
+    boundary edge. A closed mesh skips the sort: the XOR of a hash of every key is 0 when each
+    edge is listed an even number of times. Edges in three or more faces are not boundary edges (see
     :func:`boundary_edges`). All False on a closed mesh.
 
     Examples
@@ -371,8 +372,34 @@ def boundary_vertex_mask(F, n) -> np.ndarray:
     [True, True, True, True, False]
     """
     n = as_positive_int(n, "n")
-    F = as_faces(F, n, "F")
+    return _boundary_vertex_mask(as_faces(F, n, "F"), n)
+
+
+def _every_edge_paired(keys: np.ndarray) -> bool:
+    """Whether (almost surely) every undirected edge key occurs an even number of times.
+
+    XOR of a 64-bit mixing hash (splitmix64's finalizer, a bijection) of the keys: pairs cancel,
+    so the XOR is 0 on a closed mesh; an edge in one face (or three) leaves its hash in, and
+    the rest cancel it only by a 2^-64 coincidence. One pass instead of a sort of 3m keys.
+    """
+    total = 0
+    for start in range(0, keys.size, 1 << 18):  # in chunks: the temporaries stay small
+        h = keys[start : start + (1 << 18)].astype(np.uint64)
+        with np.errstate(over="ignore"):
+            h ^= h >> np.uint64(30)
+            h *= np.uint64(0xBF58476D1CE4E5B9)
+            h ^= h >> np.uint64(27)
+            h *= np.uint64(0x94D049BB133111EB)
+            h ^= h >> np.uint64(31)
+        total ^= int(np.bitwise_xor.reduce(h))
+    return total == 0
+
+
+def _boundary_vertex_mask(F: np.ndarray, n: int) -> np.ndarray:
+    """:func:`boundary_vertex_mask` of validated faces."""
     keys = _edge_keys(F, n)
+    if _every_edge_paired(keys):  # a closed mesh, the common case: no sort needed
+        return np.zeros(n, dtype=bool)
     keys.sort()
     starts = np.empty(keys.size + 1, dtype=bool)  # where a run of equal keys starts (and ends)
     starts[0] = starts[-1] = True

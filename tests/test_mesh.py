@@ -551,3 +551,22 @@ def test_boundary_vertex_mask_errors():
         boundary_vertex_mask(TRI_F, 0)
     with pytest.raises(DDGInputError, match="n should be an integer"):
         boundary_vertex_mask(TRI_F, True)
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_boundary_vertex_mask_matches_counting_edges(seed):
+    """The closed-mesh shortcut (paired edge hashes) and the sort agree with plain counting."""
+    rng = np.random.default_rng(seed)
+    V, F = icosphere(2)
+    if seed % 3 == 1:  # holes
+        F = F[rng.random(len(F)) > 0.1]
+    elif seed % 3 == 2:  # flipped faces and one edge in three faces
+        F = F.copy()
+        flip = rng.random(len(F)) < 0.2
+        F[flip] = F[flip, ::-1]
+        F = np.vstack([F, [[F[0, 0], F[0, 1], len(V) - 1]]])
+    E = np.sort(np.concatenate([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]]), axis=1)
+    edges_, count = np.unique(E, axis=0, return_counts=True)
+    expected = np.zeros(len(V), dtype=bool)
+    expected[edges_[count == 1].ravel()] = True
+    np.testing.assert_array_equal(boundary_vertex_mask(F, len(V)), expected)
