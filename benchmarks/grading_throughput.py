@@ -9,8 +9,9 @@ would (sandboxed kernels, the integrity regrade, all cores) and prints the figur
     python benchmarks/grading_throughput.py -n 20 --jobs 2 --assignment 02_parametric_surfaces
 
 It checks what it measured: every submission has a row of grades.csv, the correct ones score
-full automatic points and none is flagged. Nothing is written into the repository (a temporary
-folder, or ``--out``).
+full automatic points and none of them is flagged (a typical mistake may be: the regrade is
+stricter than the notebook with code that delegates to ddglib). Nothing is written into the
+repository (a temporary folder, or ``--out``).
 """
 
 from __future__ import annotations
@@ -97,6 +98,10 @@ def main(argv=None) -> int:
             if k == "correct" and s in rows and float(rows[s]["auto_score"]) != auto_max
         ]
         flagged = [s for s, r in rows.items() if r.get("flag")]
+        # the regrade is stricter than the notebook with delegating code (docs/trusted-grading.md),
+        # so typical mistakes may be flagged; a correct submission never should be
+        flagged_correct = [s for s in flagged if kinds.get(s) == "correct"]
+        flagged_kinds = sorted({kinds.get(s, "?") for s in flagged})
         sandboxed = "NOT sandboxed" not in proc.stdout + proc.stderr
         per_min = 60.0 * len(rows) / seconds
         print(f"assignment            {args.assignment}")
@@ -115,11 +120,15 @@ def main(argv=None) -> int:
         for r in rows.values():
             statuses[r["status"]] = statuses.get(r["status"], 0) + 1
         print(f"statuses              {statuses}")
-        ok = not missing and not wrong and not flagged
-        problems = f"missing {missing[:5]}, not full {wrong[:5]}, flagged {flagged[:5]}"
+        print(f"flagged               {len(flagged)} ({', '.join(flagged_kinds) or 'none'})")
+        ok = not missing and not wrong and not flagged_correct
+        problems = (
+            f"missing {missing[:5]}, not full {wrong[:5]}, "
+            f"correct but flagged {flagged_correct[:5]}"
+        )
         print(
             "checks                "
-            + ("every submission graded, correct ones full, none flagged" if ok else problems)
+            + ("every submission graded, correct ones full and not flagged" if ok else problems)
         )
         return 0 if ok else 1
 

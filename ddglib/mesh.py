@@ -375,16 +375,17 @@ def boundary_vertex_mask(F, n) -> np.ndarray:
     return _boundary_vertex_mask(as_faces(F, n, "F"), n)
 
 
-def _every_edge_paired(keys: np.ndarray) -> bool:
-    """Whether (almost surely) every undirected edge key occurs an even number of times.
+def _every_edge_paired(F: np.ndarray, n: int) -> bool:
+    """Whether (almost surely) every undirected edge of ``F`` is listed an even number of times.
 
-    XOR of a 64-bit mixing hash (splitmix64's finalizer, a bijection) of the keys: pairs cancel,
-    so the XOR is 0 on a closed mesh; an edge in one face (or three) leaves its hash in, and
-    the rest cancel it only by a 2^-64 coincidence. One pass instead of a sort of 3m keys.
+    XOR of a 64-bit mixing hash (splitmix64's finalizer, a bijection) of the edge keys: pairs
+    cancel, so the XOR is 0 on a closed mesh; an edge in one face (or three) leaves its hash
+    in, and the rest cancel it only by a 2^-64 coincidence. One pass, in chunks of faces so the
+    temporaries stay small, instead of a sort of 3m keys.
     """
     total = 0
-    for start in range(0, keys.size, 1 << 18):  # in chunks: the temporaries stay small
-        h = keys[start : start + (1 << 18)].astype(np.uint64)
+    for start in range(0, F.shape[0], 1 << 16):
+        h = _edge_keys(F[start : start + (1 << 16)], n).astype(np.uint64)
         with np.errstate(over="ignore"):
             h ^= h >> np.uint64(30)
             h *= np.uint64(0xBF58476D1CE4E5B9)
@@ -397,9 +398,9 @@ def _every_edge_paired(keys: np.ndarray) -> bool:
 
 def _boundary_vertex_mask(F: np.ndarray, n: int) -> np.ndarray:
     """:func:`boundary_vertex_mask` of validated faces."""
-    keys = _edge_keys(F, n)
-    if _every_edge_paired(keys):  # a closed mesh, the common case: no sort needed
+    if _every_edge_paired(F, n):  # a closed mesh, the common case: no sort needed
         return np.zeros(n, dtype=bool)
+    keys = _edge_keys(F, n)
     keys.sort()
     starts = np.empty(keys.size + 1, dtype=bool)  # where a run of equal keys starts (and ends)
     starts[0] = starts[-1] = True
