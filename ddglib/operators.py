@@ -252,7 +252,8 @@ class _CornerSums:
     """Collect per-corner values block by block, then sum them into vertices in one go.
 
     ``add(g, j, values)`` stores the (3, m_block) values of quantity ``j`` for block ``g``;
-    ``sums()`` returns the (k, n) vertex sums (one ``np.bincount`` per quantity). It covers the
+    ``sums()`` returns the (k, n) vertex sums (one ``np.bincount`` per quantity) and
+    ``add_sums_to(total)`` adds them to an array in place. It covers the
     faces ``start:stop`` (default all); ``values[j][:, f - start]`` belongs to face ``f``.
     """
 
@@ -266,9 +267,15 @@ class _CornerSums:
         self.values[j][:, g.start - self.start : g.start - self.start + g.m] = values
 
     def sums(self) -> np.ndarray:
+        total = np.zeros((len(self.values), self.n))
+        self.add_sums_to(total)
+        return total
+
+    def add_sums_to(self, total: np.ndarray) -> None:
+        """Add the (k, n) vertex sums of the collected values to ``total``, in place."""
         idx = self.F.T.ravel()  # corner-major, like the values
-        n = self.n
-        return np.stack([np.bincount(idx, weights=v.ravel(), minlength=n) for v in self.values])
+        for j, v in enumerate(self.values):
+            total[j] += np.bincount(idx, weights=v.ravel(), minlength=self.n)
 
 
 def _vertex_sums(V: np.ndarray, F: np.ndarray, corner_values, k: int, nondegenerate: bool = True):
@@ -282,11 +289,12 @@ def _vertex_sums(V: np.ndarray, F: np.ndarray, corner_values, k: int, nondegener
     for g in _blocks(V, F, nondegenerate):
         if acc is None or g.start + g.m > acc.stop:
             if acc is not None:
-                total += acc.sums()
+                acc.add_sums_to(total)
             acc = _CornerSums(F, V.shape[0], k, g.start, g.start + max(_CHUNK, g.m))
         for j, values in enumerate(corner_values(g)):
             acc.add(g, j, values)
-    return total + acc.sums()
+    acc.add_sums_to(total)
+    return total
 
 
 def _unit_normals(S: np.ndarray, weight: np.ndarray) -> np.ndarray:
