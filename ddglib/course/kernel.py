@@ -125,7 +125,19 @@ class SandboxedKernelManager(AsyncKernelManager):
     _watch: sb.StrayWatch | None = None
     stopped_because: str | None = None
 
+    _output = None
+
     async def _async_launch_kernel(self, kernel_cmd, **kw):
+        # The kernel process's own stdout and stderr (ipykernel's start-up banner, a crash
+        # report, whatever student code writes to descriptors 1 and 2) go to a file beside the
+        # box, not to the grader's terminal; cell output travels over the kernel protocol. The
+        # sandbox's file size limit bounds it.
+        if self._output is None and self._sandbox is not None:
+            box = self._sandbox.box
+            self._output = open(box.parent / f"{box.name}.kernel-output.txt", "ab")  # noqa: SIM115
+        if self._output is not None:
+            kw.setdefault("stdout", self._output)
+            kw.setdefault("stderr", self._output)
         await super()._async_launch_kernel(kernel_cmd, **kw)
         _LIVE.add(self)
         pid = getattr(self.provisioner, "pid", None)
@@ -138,6 +150,9 @@ class SandboxedKernelManager(AsyncKernelManager):
         if self._watch is not None:
             self._watch.stop()
         await super()._async_cleanup_resources(restart)
+        if not restart and self._output is not None:
+            self._output.close()
+            self._output = None
 
     @property
     def sandbox_pid(self) -> int | None:
