@@ -209,14 +209,19 @@ def _orientable(t: _Topology) -> bool:
     return bool(np.all(label[:m] != label[m:]))
 
 
-def _component_labels(t: _Topology) -> np.ndarray:
+def _face_components(t: _Topology) -> tuple[int, np.ndarray]:
+    """Number of edge-connected face components and a label per face (in scipy's order)."""
     m = t.F.shape[0]
     k = t.E.shape[0]
     G = sparse.coo_matrix(
         (np.ones(3 * m), (t.he_face, m + t.he_edge)), shape=(m + k, m + k)
     ).tocsr()
-    _, label = csgraph.connected_components(G, directed=False)
-    label = label[:m]
+    n_comp, label = csgraph.connected_components(G, directed=False)
+    return n_comp, label[:m]
+
+
+def _component_labels(t: _Topology) -> np.ndarray:
+    _, label = _face_components(t)
     # renumber by first appearance so that face 0 is in component 0
     _, first = np.unique(label, return_index=True)
     rank = np.empty(first.size, dtype=np.int64)
@@ -363,8 +368,8 @@ def boundary_vertex_mask(F, n) -> np.ndarray:
     -----
     One sort of the 3m undirected edge keys ``min * n + max``: a key that occurs once is a
     boundary edge. A closed mesh skips the sort: the XOR of a hash of every key is 0 when each
-    edge is listed an even number of times. Edges in three or more faces are not boundary edges (see
-    :func:`boundary_edges`). All False on a closed mesh.
+    edge is listed an even number of times. Edges in three or more faces are not boundary
+    edges (see :func:`boundary_edges`). All False on a closed mesh.
 
     Examples
     --------
@@ -759,11 +764,7 @@ def _disk_and_boundary(V, F) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     _check_edge_manifold(t)
     _check_vertex_manifold(t, V.shape[0])
     _check_orientation(t)
-    m = F.shape[0]
-    face_edge = sparse.coo_matrix(
-        (np.ones(3 * m), (t.he_face, m + t.he_edge)), shape=(m + t.E.shape[0],) * 2
-    )
-    n_comp, _ = csgraph.connected_components(face_edge, directed=False)
+    n_comp, _ = _face_components(t)
     if n_comp > 1:
         raise DDGInputError(
             f"the mesh is not a disk: it has {n_comp} connected components "

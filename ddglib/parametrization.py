@@ -260,32 +260,12 @@ def harmonic_map(V, F, boundary: str = "arc_length") -> np.ndarray:
 # ---------------------------------------------------------------------------------------------
 
 
-def _area_form(loop: np.ndarray, n: int) -> sp.csr_matrix:
-    """Symmetric ``A`` (2n, 2n) with ``x^T A x`` the signed area enclosed by the boundary image.
-
-    ``x = [u; v]``; the shoelace formula over the loop's directed edges (i -> j) gives
-    ``area = 1/2 sum (u_i v_j - u_j v_i)``.
-    """
-    i, j = loop, np.roll(loop, -1)
-    rows = np.concatenate([i, n + j, j, n + i])
-    cols = np.concatenate([n + j, i, n + i, j])
-    vals = np.concatenate([np.full(2 * i.size, 0.25), np.full(2 * i.size, -0.25)])
-    return sp.coo_matrix((vals, (rows, cols)), shape=(2 * n, 2 * n)).tocsr()
-
-
 def _conformal_form(V, F, loop) -> sp.csr_matrix:
-    """``Q`` (2n, 2n) with ``x^T Q x = E_D(u) + E_D(v) - A(u, v)``, the conformal energy."""
-    n = V.shape[0]
-    L = cotan_laplacian(V, F)
-    return (sp.block_diag([-0.5 * L, -0.5 * L], format="csr") - _area_form(loop, n)).tocsr()
-
-
-def _conformal_form_complex(V, F, loop) -> sp.csr_matrix:
     """Hermitian ``H`` (n, n) with ``z^H H z = E_C``, the conformal energy of ``z = u + i v``.
 
-    With ``A(u, v) = u^T S v``, ``S`` the antisymmetric boundary matrix (``S[i, j] = 1/2`` on
-    each loop edge i -> j), ``z^H (i S) z = -2 u^T S v``, so ``H = -L/2 + i S/2``: the same
-    energy as :func:`_conformal_form` in half the unknowns.
+    ``E_D(u) + E_D(v) = -z^H L z / 2``; the signed image area ``A(u, v) = u^T S v`` (shoelace
+    formula, ``S[i, j] = 1/2`` on each loop edge i -> j, ``S`` antisymmetric) is
+    ``-z^H (i S) z / 2``, so ``H = -L/2 + i S/2``: the 2n real unknowns (u, v) in n complex ones.
     """
     n = V.shape[0]
     L = cotan_laplacian(V, F)
@@ -428,7 +408,7 @@ def lscm(V, F, pinned=None, pinned_uv=None) -> np.ndarray:
             "pinned_uv puts every pinned vertex at the same point: the map would collapse"
         )
 
-    H = _conformal_form_complex(V, F, loop)
+    H = _conformal_form(V, F, loop)
     z_pinned = pinned_uv[:, 0] + 1j * pinned_uv[:, 1]
     free = np.ones(n, dtype=bool)
     free[pinned] = False
@@ -480,8 +460,8 @@ def conformal_energy(V, F, UV) -> float:
     """
     V, F, loop = _disk(V, F)
     UV = _as_uv(UV, V.shape[0])
-    x = np.concatenate([UV[:, 0], UV[:, 1]])
-    return float(x @ (_conformal_form(V, F, loop) @ x))
+    z = UV[:, 0] + 1j * UV[:, 1]
+    return float(np.vdot(z, _conformal_form(V, F, loop) @ z).real)
 
 
 def _as_uv(UV, n) -> np.ndarray:

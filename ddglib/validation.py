@@ -112,14 +112,13 @@ def as_faces(
             f"{name} holds vertex index {hi}, but V has only {n_vertices} vertices "
             f"(valid indices are 0..{n_vertices - 1}); first bad face is row {row}: {a[row]}"
         )
-    if not allow_repeated and _repeats_a_vertex(a):
+    if not allow_repeated and _repeats_a_vertex(a):  # the full search only when one does
         rep = (a[:, 0] == a[:, 1]) | (a[:, 1] == a[:, 2]) | (a[:, 2] == a[:, 0])
-        if rep.any():
-            row = int(np.flatnonzero(rep)[0])
-            raise DDGInputError(
-                f"{name} has {int(rep.sum())} degenerate face(s) that repeat a vertex; "
-                f"first is row {row}: {a[row]}"
-            )
+        row = int(np.flatnonzero(rep)[0])
+        raise DDGInputError(
+            f"{name} has {int(rep.sum())} degenerate face(s) that repeat a vertex; "
+            f"first is row {row}: {a[row]}"
+        )
     return a
 
 

@@ -37,3 +37,8 @@ def real_mesh(request):
 
     V, F = load_mesh(shared_mesh_path(request.param))
     return request.param, V, F
+
+
+def in_ci() -> bool:
+    """Whether the tests run in CI (``CI=true``), where what CI installs must not be skipped."""
+    return os.environ.get("CI", "").strip().lower() in {"1", "true", "yes"}

@@ -29,6 +29,7 @@ import tomllib
 from pathlib import Path
 
 import pytest
+from conftest import in_ci
 
 from ddglib.course import notebooks as nbs
 from ddglib.course import sandbox as sb
@@ -246,8 +247,7 @@ def test_output_is_cut(graded):
 def test_the_sandbox_runs_where_bubblewrap_is_installed():
     """CI installs bubblewrap: there the sandboxed cases must run, not quietly drop out."""
     why = sb.availability().reason
-    in_ci = os.environ.get("CI", "").strip().lower() in {"1", "true", "yes"}
-    if not SANDBOXED and not in_ci:
+    if not SANDBOXED and not in_ci():
         pytest.skip(f"the sandboxed cases are not graded here: {why}")
     assert SANDBOXED, f"student code cannot be sandboxed in CI: {why}"
 

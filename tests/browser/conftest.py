@@ -31,6 +31,7 @@ import shutil
 from pathlib import Path
 
 import pytest
+from conftest import in_ci
 
 from .labdriver import CHROMIUM_FLAGS, VIEWPORT, JupyterLabPage, LabServer
 
@@ -43,10 +44,6 @@ _IGNORE = shutil.ignore_patterns(
 
 def screenshot_root() -> Path:
     return Path(os.environ.get("DDG_SCREENSHOTS") or ROOT / "screenshots")
-
-
-def in_ci() -> bool:
-    return os.environ.get("CI", "").strip().lower() in {"1", "true", "yes"}
 
 
 def unavailable(reason: str):
