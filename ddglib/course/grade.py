@@ -44,6 +44,7 @@ from . import nbgrader_glue as glue
 from . import notebooks as nbs
 from . import regrade as rg
 from . import sandbox as sb
+from .feedback import publish_feedback
 from .kernel import KERNEL_STATUS_FILE, course_config_lines
 from .layout import Course, CourseError
 from .release import prepare_template
@@ -311,19 +312,7 @@ def grade_student(job: StudentJob) -> StudentResult:
         return done(FAILED, f"nbgrader could not grade the submission: {why}{by_regrade}")
     for path in sorted(autograded.glob("*.ipynb")):
         integrity.annotate_notebook(path, combined)
-    fb = course_dir / "feedback" / job.student_id / job.assignment
-    fb_ok = glue.feedback(
-        course_dir, job.assignment, job.student_id, logfile=course_dir / "feedback.log"
-    )
-    if not fb_ok or not fb.is_dir():
-        notes.append("feedback could not be generated")
-    else:
-        for page in fb.glob("*.html"):
-            text = nbs.visible_text(page)
-            leaked = [s for s in job.secret_hidden if s in text]
-            if leaked:
-                page.unlink()
-                notes.append(f"feedback {page.name} withheld: it showed hidden test code")
+    notes += publish_feedback(course_dir, job.assignment, job.student_id, job.secret_hidden)
     parts = []
     for nb_name, d in deaths.items():
         where = d.get("grade_id") or f"cell {d.get('cell_index')}"
