@@ -19,6 +19,7 @@ Conventions
 from __future__ import annotations
 
 import importlib.util
+import itertools
 import os
 import sys
 
@@ -54,6 +55,7 @@ _WINDOW_SIZE = (700, 500)
 _DIVERGING = "RdBu_r"
 _SEQUENTIAL = "viridis"
 _TITLE_SIZE = 9
+_BAR_TITLE_GAP = 8  # pixels between a colour bar's title and the bar
 
 
 # --------------------------------------------------------------------------------------------
@@ -73,6 +75,26 @@ def _use_inline_backend() -> None:
     if shell is None or not hasattr(shell, "kernel"):
         return
     shell.run_line_magic("matplotlib", "inline")
+
+
+def _fold_trame_toolbar(mode: str) -> None:
+    """Open trame views with their toolbar folded into one button (it covered the view titles).
+
+    Registers, for ``mode``, trame-pyvista's own handler with ``collapse_menu=True`` as default.
+    trame-pyvista is imported first: its import registers its handlers, which would replace ours.
+    """
+    try:
+        import pyvista as pv
+        from trame_pyvista import show_trame
+    except ImportError:
+        return
+
+    def show_folded(plotter, **kwargs):
+        kwargs.setdefault("mode", mode)
+        kwargs.setdefault("collapse_menu", True)
+        return show_trame(plotter, **kwargs)
+
+    pv.register_jupyter_backend(mode, show_folded, override=True)
 
 
 def setup_notebook(backend: str | None = None) -> str:
@@ -103,6 +125,8 @@ def setup_notebook(backend: str | None = None) -> str:
     - Uses pyvista's ``document`` theme (white background, dark text) with a window of
       700 x 500 pixels, and sets matplotlib's figure size, resolution and font size for inline
       figures.
+    - With a trame backend, each view opens with its toolbar folded into one button at the top
+      left (click it for the camera and export controls), so the toolbar does not hide the titles.
     - Keeps trame-vtklocal from loading: it would download VTK.wasm at run time, and the views
       here do not need it.
     - Calling it again changes nothing that was not asked for: it is idempotent.
@@ -142,6 +166,8 @@ def setup_notebook(backend: str | None = None) -> str:
         pv.set_jupyter_backend(backend)
     except (ValueError, ImportError) as err:
         raise DDGInputError(f"backend {backend!r} cannot be used: {err}") from None
+    if backend in ("trame", "server", "client"):
+        _fold_trame_toolbar(backend)
 
     import matplotlib as mpl
 
@@ -265,6 +291,12 @@ def _scalar_bar_args(label: str) -> dict:
         "height": 0.7,
         "fmt": "%.3g",
     }
+
+
+def _space_bar_title(pl, label: str) -> None:
+    """Lift a vertical colour bar's title off its top label (else "K" over "1" reads "K1")."""
+    if label in pl.scalar_bars:
+        pl.scalar_bars[label].SetVerticalTitleSeparation(_BAR_TITLE_GAP)
 
 
 def _bbox_diagonal(V: np.ndarray) -> float:
@@ -413,6 +445,7 @@ def show_mesh(
             clim=_color_limits(values, clim, symmetric),
             **kwargs,
         )
+        _space_bar_title(pl, kwargs["scalar_bar_args"].get("title", label))
     else:
         pl.add_mesh(mesh, color=color, **kwargs)
     if vectors is not None:
@@ -697,6 +730,7 @@ def show_curve_3d(
             render_lines_as_tubes=tube_radius is None,
             scalar_bar_args=_scalar_bar_args(label),
         )
+        _space_bar_title(pl, label)
     else:
         geom = line.tube(radius=float(tube_radius)) if tube_radius else line
         pl.add_mesh(
@@ -1006,6 +1040,8 @@ def convergence_plot(
                 f"got {e.shape[0]}"
             )
         orders[label] = fitted_order(h, e)
+    from matplotlib.ticker import NullFormatter
+
     ax = _axes(ax)
     order = np.argsort(h)
     first = None
@@ -1014,9 +1050,11 @@ def convergence_plot(
         ax.loglog(h[order], e[order], marker=markers, label=f"{label} (order {orders[label]:.2f})")
         if first is None:
             first = e[order]
-    for p in reference_orders:
+    for p, dashes in zip(reference_orders, itertools.cycle(("--", ":", "-."))):  # tell apart
         ref = first[-1] * (h[order] / h[order][-1]) ** float(p)
-        ax.loglog(h[order], ref, "k--", lw=0.8, label=f"$h^{{{p:g}}}$")
+        ax.loglog(h[order], ref, "k", ls=dashes, lw=0.8, label=f"$h^{{{p:g}}}$")
+    if np.ceil(np.log10(h.min())) <= np.floor(np.log10(h.max())):  # a power of ten is labelled
+        ax.xaxis.set_minor_formatter(NullFormatter())  # labelled minor ticks would collide
     ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel)
     if title:

@@ -301,6 +301,46 @@ def test_convergence_plot_legend_and_orders():
         viz.convergence_plot(h, {"a": h[:2]})
 
 
+def test_convergence_plot_reference_slopes_apart_and_no_colliding_minor_labels():
+    from matplotlib.ticker import NullFormatter
+
+    h = np.array([0.8, 0.4, 0.2, 0.1, 0.05, 0.025])  # 1.5 decades around 10^-1
+    ax, _ = viz.convergence_plot(h, {"a": h**2}, reference_orders=(2, 4))
+    refs = [line for line in ax.get_lines() if line.get_label().startswith("$h^")]
+    assert len({line.get_linestyle() for line in refs}) == 2, "two slopes, two dash patterns"
+    assert isinstance(ax.xaxis.get_minor_formatter(), NullFormatter)
+    short = np.array([0.08, 0.06, 0.04, 0.03])  # no power of ten inside: keep the minor labels
+    ax2, _ = viz.convergence_plot(short, {"a": short**2})
+    assert not isinstance(ax2.xaxis.get_minor_formatter(), NullFormatter)
+
+
+def test_colour_bar_title_stands_off_the_bar():
+    pl = viz.show_mesh(TET_V, TET_F, scalars=[0, 1, 2, 3], scalar_bar_title="K", show=False)
+    assert pl.scalar_bars["K"].GetVerticalTitleSeparation() >= 6  # "K" over "3" reads "K3"
+    P = np.column_stack([np.cos(np.arange(8)), np.sin(np.arange(8)), np.arange(8)])
+    pl = viz.show_curve_3d(P, values=np.arange(8.0), scalar_bar_title="tau", show=False)
+    assert pl.scalar_bars["tau"].GetVerticalTitleSeparation() >= 6
+
+
+def test_trame_views_open_with_the_toolbar_folded(monkeypatch):
+    trame_pyvista = pytest.importorskip("trame_pyvista")
+    seen = []
+    monkeypatch.setattr(trame_pyvista, "show_trame", lambda plotter, **kw: seen.append(kw))
+    try:
+        assert viz.setup_notebook("trame") == "trame"
+        handlers = {r.name: r.handler for r in pv.registered_jupyter_backends()}
+        handlers["trame"]("a plotter")
+        handlers["trame"]("a plotter", collapse_menu=False)  # a caller can still unfold it
+        assert seen == [
+            {"mode": "trame", "collapse_menu": True},
+            {"mode": "trame", "collapse_menu": False},
+        ]
+    finally:
+        monkeypatch.undo()
+        viz.setup_notebook("trame")  # register the real show_trame again
+        viz.setup_notebook("static")  # and leave the static backend for the other tests
+
+
 # ------------------------------------------------------------------ matplotlib curves and UV maps
 def test_plot_curve_half_edges_per_vertex():
     t = np.linspace(0, 2 * np.pi, 10, endpoint=False)
