@@ -12,10 +12,19 @@ A test cell typically reads::
     G.compare("turning_angles", P_hidden, mesh="an ellipse with 37 points")   # against ddglib
 
 :func:`call` looks the student's function up by name in the notebook, calls it on copies of the
-arguments with a time limit, and, while it runs, replaces the ddglib function of the same name
-(and its libigl equivalents) by a trap: a submission that only calls the library function it is
-meant to reimplement fails with a message that says so. :func:`compare` computes the reference with
-ddglib and compares, choosing the right check for the type of the result.
+arguments with a time limit, and, while it runs, replaces by traps the ddglib function of the same
+name and every function the exercise declares off limits with :func:`off_limits` (its first code
+cell does), with their libigl equivalents: a submission that calls a library function it is meant
+to reimplement fails with a message that says so. The integrity regrade reads the same
+declaration from the source notebook (:func:`declared_off_limits`) and blocks the same functions,
+so the visible tests, ``ddg-course validate`` and grading refuse the same calls with the same
+message. :func:`compare` computes the reference with ddglib and compares, choosing the right
+check for the type of the result.
+
+When values are wrong, the message also names what the mistake most likely is, when a simple
+explanation fits exactly (:mod:`ddglib.grading_diagnoses`): a constant factor (named when it is
+a recognizable constant such as ``2/π²``), a flipped sign, a constant offset, the right values in
+another order, swapped columns or outputs, the transpose, a mirror image or rotation of a map.
 
 Every failure raises :class:`GradingError`, an ``AssertionError`` whose message is the whole
 verdict; nbgrader records the failed cell and shows the message in the feedback.
@@ -36,6 +45,7 @@ import dataclasses
 import importlib
 import importlib.util
 import inspect
+import itertools
 import os
 import signal
 import sys
@@ -44,6 +54,8 @@ import traceback
 
 import numpy as np
 import scipy.sparse as sp
+
+from .grading_diagnoses import diagnose, factor_hint, name_constant
 
 __all__ = [
     "GradingError",
@@ -56,6 +68,10 @@ __all__ = [
     "check_integer",
     "check_true",
     "check_loops",
+    "check_fields",
+    "inherited_sign",
+    "off_limits",
+    "declared_off_limits",
     "forbid",
     "rigid_motion",
     "jitter",
@@ -90,6 +106,8 @@ _CYCLE_RESULTS = {"boundary_loops"}
 
 # Extra names a test cell asked to forbid for the rest of the notebook (see :func:`forbid`).
 _FORBIDDEN: set[str] = set()
+# The functions the exercise declared off limits (see :func:`off_limits`), as dotted names.
+_OFF_LIMITS: tuple[str, ...] = ()
 # Functions that ran out of time once: later calls fail at once instead of waiting again.
 _HUNG: dict[int, str] = {}
 
@@ -197,6 +215,89 @@ def forbid(*names: str) -> None:
     _FORBIDDEN.update(names)
 
 
+def _dotted(name: str) -> str:
+    return name if "." in name else f"ddglib.{name}"
+
+
+def _expand(names) -> list[str]:
+    """Dotted names (``"genus"`` is ``"ddglib.genus"``), with the libigl functions that compute
+    the same thing as a ddglib one (:data:`_EQUIVALENTS`)."""
+    out = set()
+    for name in names:
+        dotted = _dotted(str(name))
+        out.add(dotted)
+        if dotted.startswith("ddglib."):
+            out.update(_EQUIVALENTS.get(dotted.rpartition(".")[2], ()))
+    return sorted(out)
+
+
+def off_limits(*names: str, quiet: bool = False) -> None:
+    """Declare the library functions that no code of this exercise may call, and say so.
+
+    Each exercise's first code cell calls it with every function the exercise asks students to
+    write, and with the private ddglib helpers that compute the same things:
+    ``G.off_limits("euler_characteristic", "genus", "ddglib.curves._vertex_tangents")``. A bare
+    name is a ddglib function; libigl functions that compute the same join it. From then on every
+    :func:`call` and :func:`compare` traps all of them while the student's function runs, not
+    only the function under test, exactly as the integrity regrade does (it reads this call from
+    the source notebook): a ``genus`` that calls ``ddglib.boundary_loops`` fails its test in the
+    notebook, in ``ddg-course validate`` and at grading alike, with the same message.
+
+    Prints the list (``quiet=True`` does not). Calling it again replaces the declaration.
+    """
+    global _OFF_LIMITS
+    for name in names:
+        if not isinstance(name, str) or not name.replace(".", "").replace("_", "").isalnum():
+            raise ValueError(f"off_limits takes function names as strings, got {name!r}")
+    _OFF_LIMITS = tuple(_expand(names))
+    if not quiet:
+        import textwrap
+
+        public = [d for d in _OFF_LIMITS if d.startswith("ddglib.") and "._" not in d]
+        private = [d for d in _OFF_LIMITS if d.startswith("ddglib.") and "._" in d]
+        other = [d for d in _OFF_LIMITS if not d.startswith("ddglib.")]
+        text = "Off limits in this exercise, in all of your code: " + ", ".join(public)
+        if private:
+            text += ", the private helpers " + ", ".join(private)
+        if other:
+            text += ", and libigl's " + ", ".join(other)
+        text += (
+            ". A test whose function calls one of them, directly or through another function,"
+            " fails, here and when your work is graded. Other library functions are allowed."
+        )
+        print(textwrap.fill(text, width=96))
+
+
+def declared_off_limits(source: str) -> list[str]:
+    """The dotted names a cell's ``off_limits(...)`` and ``forbid(...)`` calls declare.
+
+    For the integrity regrade, which blocks the same functions in its worker as
+    :func:`off_limits` traps in the notebook (libigl equivalents included). A cell that does not
+    parse declares nothing.
+    """
+    import ast
+
+    try:
+        tree = ast.parse(
+            "\n".join("" if ln.lstrip().startswith(("%", "!")) else ln for ln in source.split("\n"))
+        )
+    except SyntaxError:
+        return []
+    names = []
+    for node in ast.walk(tree):
+        if not isinstance(node, ast.Call):
+            continue
+        f = node.func
+        called = f.attr if isinstance(f, ast.Attribute) else getattr(f, "id", None)
+        if called in ("off_limits", "forbid"):
+            names += [
+                a.value
+                for a in node.args
+                if isinstance(a, ast.Constant) and isinstance(a.value, str)
+            ]
+    return _expand(names)
+
+
 def _resolve(dotted: str):
     """The object a dotted name such as ``"igl.cotmatrix"`` refers to, or None."""
     mod_name, _, attr = dotted.rpartition(".")
@@ -257,7 +358,7 @@ def _traps(name: str, student_globals: dict):
     if getattr(_NO_TRAPS, "on", False):
         yield
         return
-    targets = {f"ddglib.{name}", *(_EQUIVALENTS.get(name, ())), *_FORBIDDEN}
+    targets = {f"ddglib.{name}", *(_EQUIVALENTS.get(name, ())), *_FORBIDDEN, *_OFF_LIMITS}
     swapped: list[tuple[object, object]] = []
     patched: list[tuple[dict, str, object]] = []
     try:
@@ -394,12 +495,26 @@ def _call(ns: dict, name: str, args, kwargs, mesh, time_limit):
 
 
 def _reference_message(name: str, dotted: str, where: str) -> str:
+    """Why a call of a blocked library function fails a test (the notebook and the regrade)."""
+    own = dotted == f"ddglib.{name}" or dotted in _EQUIVALENTS.get(name, ())
+    if own:
+        return (
+            f"{name}{where} calls {dotted} (directly or through another library function), which "
+            "computes the very thing this exercise asks you to write. Compute it yourself from "
+            "the formula; the library is there to compare with, not to call here."
+        )
+    short = dotted.rpartition(".")[2]
+    written = next((k for k, v in _EQUIVALENTS.items() if dotted in v), short)
+    if short.startswith("_"):
+        what = "a private helper of ddglib that computes part of what this exercise asks for"
+        instead = "compute it yourself"
+    else:
+        what = f"it computes {written}, which this exercise asks you to write"
+        instead = f"call your own {written} instead, or compute it yourself"
     return (
-        f"{name}{where} calls {dotted} (directly or through another library function), which "
-        "computes "
-        "the very thing this exercise asks you to write. Compute it yourself from the formula; "
-        "the "
-        f"library is there to compare with, not to call here."
+        f"{name}{where} calls {dotted} (directly or through another library function), which is "
+        f"off limits in this exercise: {what}. Every function of the exercise is checked this "
+        f"way, here and when your work is graded; {instead}."
     )
 
 
@@ -495,19 +610,8 @@ def _check_shape(got: np.ndarray, expected_shape: tuple, what, mesh, item):
 
 
 def _scale_hint(got: np.ndarray, expected: np.ndarray) -> str:
-    """Name a constant factor or a flipped sign between got and expected, if there is one."""
-    e = expected.ravel()
-    g = got.ravel()
-    mask = np.abs(e) > 1e-12 * max(1.0, float(np.abs(e).max(initial=0.0)))
-    if mask.sum() < 2:
-        return ""
-    c = float(np.dot(g[mask], e[mask]) / np.dot(e[mask], e[mask]))
-    resid = np.abs(g - c * e).max()
-    if resid <= 1e-6 * max(1e-300, np.abs(e).max()) and abs(c - 1) > 1e-6:
-        if abs(c + 1) < 1e-6:
-            return " Every value has the opposite sign of the expected one (a sign convention?)."
-        return f" Every value is {c:.6g} times the expected one (a missing or extra factor?)."
-    return ""
+    """Name a constant factor (a recognizable one by its expression) or a flipped sign."""
+    return factor_hint(np.asarray(got, dtype=np.float64), np.asarray(expected, dtype=np.float64))
 
 
 def _unit_hint(got: np.ndarray, expected: np.ndarray) -> str:
@@ -525,6 +629,60 @@ def _unit_hint(got: np.ndarray, expected: np.ndarray) -> str:
     )
 
 
+def _location(idx: tuple[int, ...], at, geometry, n_rows: int) -> str:
+    """Where entry ``idx`` of a result lives, so that a student can reproduce a hidden input."""
+    if at is not None:
+        label, values = at if isinstance(at, tuple) and len(at) == 2 else ("input", at)
+        values = np.asarray(values)
+        lead = values.ndim - 1 if values.ndim > 1 else values.ndim
+        if (
+            lead
+            and len(idx) >= lead
+            and all(i < n for i, n in zip(idx, values.shape, strict=False))
+        ):
+            return f" ({label} {_fmt(values[idx[:lead]])})"
+        return ""
+    if geometry is not None and idx:
+        V, F = (np.asarray(x) for x in geometry)
+        i = idx[0]
+        if n_rows == len(V) and i < len(V):
+            return f" (the vertex at {_fmt(V[i])})"
+        if n_rows == len(F) and i < len(F) and F.ndim == 2 and F.max(initial=-1) < len(V):
+            return f" (the face with corners at {_fmt(V[F[i]])})"
+    return ""
+
+
+def _nonfinite_mismatch(got: np.ndarray, expected: np.ndarray, what, mesh, item):
+    """Fail where got is NaN or infinite and expected is not, or the other way round.
+
+    A NaN never passes where a number is expected; where the expected value itself is NaN or
+    infinite, the student's must be the same (NaN, or the infinity of the same sign).
+    """
+    e = expected.astype(np.complex128 if expected.dtype.kind == "c" else np.float64)
+    g_bad, e_bad = ~np.isfinite(got), ~np.isfinite(e)
+    if g_bad.any() and not e_bad.any():
+        idx = tuple(int(i) for i in np.argwhere(g_bad)[0])
+        _fail(
+            what,
+            mesh,
+            f"{int(g_bad.sum())} entries are NaN or infinite; the first is at "
+            f"{_where(idx, item, got.shape)} (a division by zero?).",
+        )
+    same = (np.isnan(got) & np.isnan(e)) | (np.isinf(got) & (got == e))
+    wrong = (g_bad | e_bad) & ~same
+    if wrong.any():
+        idx = tuple(int(i) for i in np.argwhere(wrong)[0])
+        _fail(
+            what,
+            mesh,
+            f"{int(wrong.sum())} entries are NaN or infinite where they should not be, or finite "
+            f"where they should be NaN or infinite; the first is at "
+            f"{_where(idx, item, got.shape)}: expected {_fmt(expected[idx])}, "
+            f"got {_fmt(got[idx])}.",
+        )
+    return same
+
+
 def check_array(
     received,
     expected,
@@ -537,6 +695,7 @@ def check_array(
     item: str | None = None,
     geometry=None,
     uv_faces=None,
+    at=None,
 ):
     """Check a numpy array against the expected one; fail with a plain-English verdict.
 
@@ -557,28 +716,29 @@ def check_array(
         The mesh the result lives on. When the values are wrong and there is one row per vertex
         or per face, a picture of the mesh coloured by ``|got - expected|`` is shown in the
         notebook (hence in the feedback) before the error is raised
-        (:func:`ddglib.grading_figures.show_error_figure`; best effort, never changes the verdict).
+        (:func:`ddglib.grading_figures.show_error_figure`; best effort, never changes the verdict),
+        and the message gives the position of the worst vertex or face.
     uv_faces : (m, 3) int array, optional
         For a parametrization (``received`` of shape (n, 2)): also show the map with its flipped
         triangles.
+    at : array or (label, array), optional
+        The input behind each entry, for the message: row ``i`` of ``at`` (or entry ``i, j`` of
+        an ``at`` with one more axis than needed) is named next to the worst entry, e.g.
+        ``at=("the point", P)`` gives "at point 17 (the point [0.3, 1.2, -0.5])", so that a
+        student can reproduce a failure on a hidden input.
 
     Order of the checks: type, dtype, shape, finiteness, values. A shape or dtype mistake is
-    reported as such, never as a numerical mismatch.
+    reported as such, never as a numerical mismatch; a NaN never passes where a number is
+    expected. A wrong result that is the expected one with a simple mistake on top is named
+    (:func:`ddglib.grading_diagnoses.diagnose`).
     """
     expected = np.asarray(expected)
     got = _as_result_array(received, what, mesh, expected)
     _check_dtype(got, expected, what, mesh)
     _check_shape(got, expected.shape, what, mesh, item)
-    if got.dtype.kind in "fc":
-        bad = ~np.isfinite(got)
-        if bad.any() and np.isfinite(expected).all():
-            idx = tuple(int(i) for i in np.argwhere(bad)[0])
-            _fail(
-                what,
-                mesh,
-                f"{int(bad.sum())} entries are NaN or infinite; the first is at "
-                f"{_where(idx, item, got.shape)} (a division by zero?).",
-            )
+    both_nonfinite = np.zeros(got.shape, dtype=bool)
+    if got.dtype.kind in "fc" or expected.dtype.kind in "fc":
+        both_nonfinite = _nonfinite_mismatch(got, expected, what, mesh, item)
     if expected.dtype.kind not in "fciu":
         if not np.array_equal(got, expected):
             idx = tuple(int(i) for i in np.argwhere(got != expected)[0])
@@ -589,8 +749,8 @@ def check_array(
                 f"got {_fmt(got[idx])}.",
             )
         return
-    g = got.astype(np.float64)
-    e = expected.astype(np.float64)
+    g = np.where(both_nonfinite, 0.0, got).astype(np.float64)
+    e = np.where(both_nonfinite, 0.0, expected).astype(np.float64)
     note = ""
     if sign == "global":
         note = " (compared up to a global sign)"
@@ -614,14 +774,14 @@ def check_array(
         return
     worst = np.unravel_index(int(np.argmax(np.where(bad, err - tol, -np.inf))), err.shape)
     worst = tuple(int(i) for i in worst)
-    place = _where(worst, item, err.shape)
+    place = _where(worst, item, err.shape) + _location(worst, at, geometry, got.shape[0])
     if got.ndim == 2 and got.shape[1] <= 4:
         row = worst[0]
         detail = f"(expected row {_fmt(expected[row])}, got {_fmt(got[row])})"
     else:
         detail = f"(expected {_fmt(expected[worst])}, got {_fmt(got[worst])})"
-    hint = _scale_hint(g, e) if sign is None else ""
-    hint += _unit_hint(got.astype(np.float64), expected.astype(np.float64))
+    hint = diagnose(g, e, bad, item=item, factor=sign is None)
+    hint += _unit_hint(g, e)
     if geometry is not None:
         from .grading_figures import show_error_figure
 
@@ -709,7 +869,14 @@ def check_sparse(
     if Rc.nnz and Ec.nnz:
         ed = Ec.toarray() if E.shape[0] * E.shape[1] <= 4_000_000 else None
         if ed is not None:
-            hint = _scale_hint(R.toarray(), ed)
+            rd = R.toarray()
+            hint = _scale_hint(rd, ed)
+            if (
+                not hint
+                and rd.shape[0] == rd.shape[1]
+                and np.allclose(rd.T, ed, rtol=rtol, atol=tol)
+            ):
+                hint = " It is the transpose of the expected matrix (rows and columns exchanged)."
     _fail(
         what,
         mesh,
@@ -728,8 +895,9 @@ def check_scalar(
     mesh: str | None = None,
     rtol: float = 1e-7,
     atol: float = 1e-10,
+    sign: str | None = None,
 ):
-    """Check one real number."""
+    """Check one real number (``sign="global"``: its negative passes too)."""
     if received is None:
         _fail(what, mesh, "your function returned None. Did you forget the `return` statement?")
     if isinstance(received, (bool, np.bool_)):
@@ -740,20 +908,37 @@ def check_scalar(
         received = received.reshape(())
     if not isinstance(received, (int, float, np.integer, np.floating, np.ndarray)):
         _fail(what, mesh, f"expected a number, got {_type_name(received)}.")
+    if sign not in (None, "global"):
+        raise ValueError(f"sign must be None or 'global'; got {sign!r}")
     r = float(received)
     e = float(expected)
     if not np.isfinite(r):
+        if r == e or (np.isnan(r) and np.isnan(e)):
+            return
         _fail(what, mesh, f"expected {e:.6g}, got {r} (a division by zero?).")
+    shown = r
+    if sign == "global" and abs(r + e) < abs(r - e):
+        r = -r
     if abs(r - e) > atol + rtol * abs(e):
         hint = ""
+        ratio = name_constant(r / e) if e != 0 and r != 0 else ""
+        offset = name_constant(r - e)
         if e != 0 and abs(r / e + 1) < 1e-6:
             hint = " The sign is flipped."
+        elif ratio:
+            value = f"{r / e:.6g}" if ratio == f"{r / e:.6g}" else f"{r / e:.6g} = {ratio}"
+            hint = f" That is {value} times the expected value."
+            if abs(r / e) < 1:
+                hint = hint[:-1] + f" (a missing factor {name_constant(e / r).lstrip('-')}?)."
+        elif offset and "π" in offset:
+            hint = f" That is the expected value {'+' if r > e else '-'} {offset.lstrip('-')}."
         elif e != 0 and r != 0:
             hint = f" That is {r / e:.6g} times the expected value."
+        note = " (compared up to sign)" if sign == "global" else ""
         _fail(
             what,
             mesh,
-            f"expected {e:.10g}, got {r:.10g} (error {abs(r - e):.3g}, tolerance "
+            f"expected {e:.10g}, got {shown:.10g}{note} (error {abs(r - e):.3g}, tolerance "
             f"{atol:g} + {rtol:g} * |expected|).{hint}",
         )
 
@@ -919,18 +1104,17 @@ def _compare_value(
                 f"expected a {type(expected).__name__} with fields {', '.join(names)}; got "
                 f"{_type_name(got)}, which has no {', '.join(missing)}.",
             )
-        for n in names:
-            s = sign.get(n) if isinstance(sign, dict) else sign
-            _compare_value(
-                getattr(got, n),
-                getattr(expected, n),
-                what=f"{what} ({n})",
-                mesh=mesh,
-                rtol=rtol,
-                atol=atol,
-                sign=s,
-                item=item,
-            )
+        _compare_fields(
+            [getattr(got, n) for n in names],
+            [getattr(expected, n) for n in names],
+            names,
+            what=what,
+            mesh=mesh,
+            rtol=rtol,
+            atol=atol,
+            sign=sign,
+            item=item,
+        )
     elif isinstance(expected, tuple):
         fields = (
             getattr(expected, "_fields", None) or fields or [str(i) for i in range(len(expected))]
@@ -944,16 +1128,17 @@ def _compare_value(
                 + (f" of length {len(got)}" if isinstance(got, tuple) else "")
                 + ".",
             )
-        for i, (field, e) in enumerate(zip(fields, expected, strict=True)):
-            s = sign.get(field) if isinstance(sign, dict) else sign
-            g = got[i]
-            if e is None:
-                if g is not None:
-                    _fail(f"{what} ({field})", mesh, f"expected None, got {_type_name(g)}.")
-                continue
-            _compare_value(
-                g, e, what=f"{what} ({field})", mesh=mesh, rtol=rtol, atol=atol, sign=s, item=item
-            )
+        _compare_fields(
+            list(got),
+            list(expected),
+            list(fields),
+            what=what,
+            mesh=mesh,
+            rtol=rtol,
+            atol=atol,
+            sign=sign,
+            item=item,
+        )
     elif isinstance(expected, (bool, np.bool_)):
         if not isinstance(got, (bool, np.bool_)) or bool(got) != bool(expected):
             _fail(what, mesh, f"expected {bool(expected)}, got {got!r}.")
@@ -997,6 +1182,147 @@ def _compare_value(
             geometry=geometry,
             uv_faces=uv_faces,
         )
+
+
+def _close(a, b, rtol, atol) -> bool:
+    """Whether two results agree as plain numbers (for naming swapped outputs)."""
+    try:
+        x = np.asarray(a, dtype=np.float64)
+        y = np.asarray(b, dtype=np.float64)
+    except (TypeError, ValueError):
+        return False
+    return (
+        x.shape == y.shape
+        and bool(np.isfinite(x).all() and np.isfinite(y).all())
+        and bool(np.all(np.abs(x - y) <= atol + rtol * np.abs(y)))
+    )
+
+
+def _swapped(got: list, expected: list, names: list[str], rtol, atol) -> tuple[str, str] | None:
+    """Two outputs that are each other's expected value (k1 and k2 exchanged, say)."""
+    for i, j in itertools.combinations(range(len(names)), 2):
+        if expected[i] is None or expected[j] is None or _close(got[i], expected[i], rtol, atol):
+            continue
+        if _close(got[i], expected[j], rtol, atol) and _close(got[j], expected[i], rtol, atol):
+            return names[i], names[j]
+    return None
+
+
+def _compare_fields(got, expected, names, *, what, mesh, rtol, atol, sign, item, at=None):
+    """Compare several outputs; report every wrong one in one message, and name a swap."""
+    pair = _swapped(got, expected, names, rtol, atol)
+    if pair is not None:
+        a, b = pair
+        _fail(
+            what,
+            mesh,
+            f"your {a} and {b} are swapped: your {a} is the expected {b}, and your {b} the "
+            f"expected {a}" + (" (k1 is the smaller one)." if {a, b} == {"k1", "k2"} else "."),
+        )
+    failures = []
+    for name, g, e in zip(names, got, expected, strict=True):
+        s = sign.get(name) if isinstance(sign, dict) else sign
+        try:
+            if e is None:
+                if g is not None:
+                    _fail(f"{what} ({name})", mesh, f"expected None, got {_type_name(g)}.")
+                continue
+            if at is not None and isinstance(e, np.ndarray) and e.ndim >= 1:
+                check_array(
+                    g,
+                    e,
+                    what=f"{what} ({name})",
+                    mesh=mesh,
+                    rtol=rtol,
+                    atol=atol,
+                    sign=s if not isinstance(s, dict) else None,
+                    item=item,
+                    at=at,
+                )
+                continue
+            _compare_value(
+                g, e, what=f"{what} ({name})", mesh=mesh, rtol=rtol, atol=atol, sign=s, item=item
+            )
+        except GradingError as err:
+            failures.append(str(err))
+    if len(failures) == 1:
+        raise GradingError(failures[0])
+    if failures:
+        raise GradingError(
+            _prefix(what, mesh)
+            + f"{len(failures)} of {len(names)} outputs are wrong:\n"
+            + "\n".join(f"  - {f}" for f in failures)
+        )
+
+
+def check_fields(
+    received,
+    expected: dict,
+    *,
+    what: str,
+    mesh: str | None = None,
+    rtol: float = 1e-7,
+    atol: float = 1e-10,
+    sign=None,
+    item: str | None = None,
+    at=None,
+):
+    """Check several outputs of one result at once, and report every wrong one.
+
+    ``received`` is a dataclass, a named tuple or a plain tuple (then the keys of ``expected``
+    are its positions 0, 1, ...); ``expected`` maps each field to check to its expected value
+    (fields not named are not checked). Two outputs that are each other's expected value are
+    named as swapped. The other keywords are those of :func:`check_array`.
+    """
+    keys = list(expected)
+    got = []
+    for k in keys:
+        if isinstance(k, int):
+            ok = isinstance(received, tuple) and k < len(received)
+            value = received[k] if ok else None
+        else:
+            ok = hasattr(received, k)
+            value = getattr(received, k, None)
+        if not ok:
+            _fail(what, mesh, f"the result has no {k!r} ({_type_name(received)}).")
+        got.append(value)
+    _compare_fields(
+        got,
+        [expected[k] for k in keys],
+        [str(k) for k in keys],
+        what=what,
+        mesh=mesh,
+        rtol=rtol,
+        atol=atol,
+        sign=sign,
+        item=item,
+        at=at,
+    )
+
+
+def inherited_sign(upstream: str, *args, mesh: str | None = None, **kwargs) -> str | None:
+    """``"global"`` when the student's ``upstream`` returns exactly minus ddglib's result here.
+
+    For the test of a function built on ``upstream`` (the normal curvature on the second
+    fundamental form, say): pass the value as ``sign=`` to the check, so that a sign convention
+    that ``upstream``'s own test already charges does not cost this test as well. None when the
+    signs agree, or when ``upstream`` fails in any other way (its own test says how).
+    """
+    import ddglib
+
+    try:
+        expected = getattr(ddglib, upstream)(*copy.deepcopy(args), **copy.deepcopy(kwargs))
+        got = _call(_caller_globals(1), upstream, args, kwargs, mesh, None)
+    except GradingError:
+        return None
+    if isinstance(expected, tuple) and isinstance(got, tuple) and len(got) == len(expected):
+        pairs = list(zip(got, expected, strict=True))
+    else:
+        pairs = [(got, expected)]
+    flipped = all(
+        e is not None and _close(-np.asarray(g, dtype=np.float64), e, 1e-9, 1e-12) for g, e in pairs
+    ) and not all(_close(g, e, 1e-9, 1e-12) for g, e in pairs)
+    return "global" if flipped else None
 
 
 # ---------------------------------------------------------------------------------------------

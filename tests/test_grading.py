@@ -119,7 +119,7 @@ def test_check_sparse():
         G.check_sparse(L * 0.5, L, what="cotan_laplacian", mesh="a tetrahedron")
     m = _msg(e)
     assert "wrong entries. Largest error 1 at row 0, column 0 (diagonal; expected -2, got -1)" in m
-    assert "0.5 times the expected one" in m
+    assert "0.5 = 1/2 times the expected one (a missing factor 2?)" in m
     with pytest.raises(G.GradingError, match="dtype mistake"):
         G.check_sparse(sp.csr_matrix(np.array([[1, 0], [0, 1]])), L, what="L")
 

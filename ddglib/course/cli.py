@@ -187,6 +187,8 @@ def _check(course: Course, args) -> int:
 
 
 def _validate(course, args) -> int:
+    import textwrap
+
     from .nbgrader_glue import validate_notebook
 
     bad = 0
@@ -194,19 +196,29 @@ def _validate(course, args) -> int:
         path = Path(nb)
         if not path.is_file():
             raise CourseError(f"notebook {path} does not exist")
-        result = validate_notebook(path, timeout=args.timeout)
-        if not result:
-            print(f"{path}: every test passes")
+        print(f"{path}: running every cell ...", flush=True)
+        try:
+            problems = validate_notebook(path, timeout=args.timeout)
+        except RuntimeError as err:
+            print(f"{path}: {err}")
+            bad += 1
+            continue
+        if not problems:
+            print(f"{path}: every test passes and every written answer has an answer")
             continue
         bad += 1
-        for key, label in (
-            ("type_changed", "cell type changed"),
-            ("changed", "a locked cell was edited"),
-            ("failed", "test failed"),
-        ):
-            for item in result.get(key, []):
-                err = item.get("error", "").strip().splitlines()
-                print(f"{path}: {label}: {err[-1] if err else item.get('source', '')[:80]!s}")
+        tests = sum(p.kind == "test failed" for p in problems)
+        answers = sum(p.kind == "no answer yet" for p in problems)
+        summary = [f"{tests} test cell(s) fail"] if tests else []
+        summary += [f"{answers} written answer(s) not answered yet"] if answers else []
+        print(f"{path}: not ready to hand in: {', '.join(summary) or 'see below'}")
+        for p in problems:
+            pts = "" if p.points is None else f" ({p.points:g} point{'s' * (p.points != 1)})"
+            hand = ", graded by hand" if p.kind == "no answer yet" else ""
+            print(f"  {p.kind}: {p.cell}{pts[:-1] + hand + ')' if pts else ''}")
+            for line in p.message.split("\n") if p.message else []:
+                for chunk in textwrap.wrap(line, width=96) or [""]:
+                    print(f"      {chunk}")
     return EXIT_FAILED if bad else EXIT_OK
 
 

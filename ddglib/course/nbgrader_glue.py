@@ -23,6 +23,7 @@ import contextlib
 import json
 import logging
 import os
+import re
 import shutil
 import signal
 import subprocess
@@ -46,6 +47,7 @@ __all__ = [
     "read_scores",
     "merge_submission",
     "validate_notebook",
+    "ValidationProblem",
 ]
 
 CONFIG_NAME = "nbgrader_config.py"
@@ -448,25 +450,124 @@ def merge_submission(src_db: Path, dst_db: Path, assignment: str, student: str) 
 # ---------------------------------------------------------------------------------------------
 
 
-def validate_notebook(path: Path, timeout: int | None = None) -> dict:
-    """Run nbgrader's Validator on a notebook; return its result dict.
+@dataclass
+class ValidationProblem:
+    """One reason a notebook is not ready to hand in, as ``ddg-course validate`` reports it."""
 
-    The dict is empty when every test passes; it has ``failed`` (cells whose tests fail),
-    ``changed`` (locked cells that were edited) or ``type_changed`` entries otherwise.
+    kind: str  # "test failed" | "no answer yet" | "locked cell edited" | "cell type changed"
+    cell: str  # the cell's grade id (or the first line of its source)
+    points: float | None
+    message: str = ""
+
+
+_EXCEPTION_LINE = re.compile(r"^[A-Za-z_][\w.]*(Error|Exception|Exit|Interrupt|Warning)\b.*")
+
+
+def _error_message(raw: str) -> str:
+    """The exception and its message from a traceback's text (colour codes and frames dropped)."""
+    from nbconvert.filters import strip_ansi
+
+    lines = strip_ansi(raw or "").rstrip().split("\n")
+    for i in range(len(lines) - 1, -1, -1):
+        if _EXCEPTION_LINE.match(lines[i]):
+            return "\n".join(ln.rstrip() for ln in lines[i:]).strip()
+    return next((ln.strip() for ln in reversed(lines) if ln.strip()), "")
+
+
+@contextlib.contextmanager
+def _kernel_output_to(path: Path):
+    """Send file descriptor 2 (the kernel's inherited stderr: its start-up warnings) to a file."""
+    sys.stderr.flush()
+    saved = os.dup(2)
+    with open(path, "wb") as f:
+        os.dup2(f.fileno(), 2)
+    try:
+        yield
+    finally:
+        sys.stderr.flush()
+        os.dup2(saved, 2)
+        os.close(saved)
+
+
+def validate_notebook(path: Path, timeout: int | None = None) -> list[ValidationProblem]:
+    """Run a notebook as nbgrader's Validate button does; return what is not ready to hand in.
+
+    Every cell is executed (nbgrader's ``Validator``, the same API as the Validate button); the
+    result names each failing test cell with its points and the error's message, each written
+    answer that still holds the placeholder text, and each locked cell that was edited. An empty
+    list means every test passes and every written answer has an answer. The kernel's own
+    start-up warnings are kept off the terminal.
     """
     import io
+    import tempfile
 
+    import nbformat
     from nbgrader.validator import Validator
     from traitlets.config import Config
 
+    path = Path(path)
+    nb = nbformat.read(str(path), as_version=4)
     cfg = Config()
     if timeout is not None:
         cfg.Execute.timeout = int(timeout)
         cfg.ExecutePreprocessor.timeout = int(timeout)
     v = Validator(config=cfg)
     v.stream = io.StringIO()
-    with _nbgrader_logging(None, level=logging.WARNING):
-        return v.validate(str(path))
+    with tempfile.TemporaryDirectory(prefix="ddg-validate-") as tmp:
+        errlog = Path(tmp) / "kernel-stderr.txt"
+        try:
+            with _kernel_output_to(errlog), _nbgrader_logging(None, level=logging.ERROR):
+                result = v.validate(str(path))
+        except Exception as err:
+            tail = errlog.read_text(encoding="utf-8", errors="replace").strip()[-2000:]
+            raise RuntimeError(
+                f"the notebook could not be run: {type(err).__name__}: {err}"
+                + (f"\n{tail}" if tail else "")
+            ) from None
+
+    def graded(cell):
+        meta = cell.get("metadata", {}).get("nbgrader", {})
+        return meta if (meta.get("grade") or meta.get("locked")) else None
+
+    cells = [(c, graded(c)) for c in nb.cells if graded(c)]
+    question = {}  # grade id of a written answer -> the question above it
+    for before, cell in zip(nb.cells, nb.cells[1:], strict=False):
+        gid = (graded(cell) or {}).get("grade_id")
+        if gid and cell.cell_type == "markdown" and before.cell_type == "markdown":
+            text = " ".join(before.source.replace("**", "").split())
+            question[gid] = text if len(text) <= 160 else text[:157] + "..."
+
+    def find(source: str, start: int) -> tuple[int, dict | None, str]:
+        for i in range(start, len(cells)):
+            if cells[i][0].source.strip() == source.strip():
+                return i + 1, cells[i][1], cells[i][0].cell_type
+        return start, None, "code"
+
+    problems = []
+    for item in result.get("type_changed", []):
+        problems.append(
+            ValidationProblem(
+                "cell type changed",
+                item.get("source", "").strip().split("\n")[0][:60],
+                None,
+                f"a {item.get('old_type')} cell should be a {item.get('new_type')} cell",
+            )
+        )
+    for key, kind in (("changed", "locked cell edited"), ("failed", "test failed")):
+        pos = 0
+        for item in result.get(key, []):
+            pos, meta, cell_type = find(item.get("source", ""), pos)
+            name = (meta or {}).get("grade_id") or item.get("source", "").strip().split("\n")[0]
+            points = (meta or {}).get("points")
+            points = float(points) if points is not None else None
+            if kind == "test failed" and cell_type == "markdown":
+                problems.append(
+                    ValidationProblem("no answer yet", name, points, question.get(name, ""))
+                )
+                continue
+            message = "" if kind != "test failed" else _error_message(item.get("raw_error", ""))
+            problems.append(ValidationProblem(kind, name, points, message))
+    return problems
 
 
 # ---------------------------------------------------------------------------------------------

@@ -152,25 +152,6 @@ def _assigned_names(source: str) -> set[str]:
     return out
 
 
-def _forbid_literals(source: str) -> set[str]:
-    """Names given to ``G.forbid("...")`` in a test cell."""
-    try:
-        tree = ast.parse(source)
-    except SyntaxError:
-        return set()
-    out = set()
-    for node in ast.walk(tree):
-        if (
-            isinstance(node, ast.Call)
-            and isinstance(node.func, ast.Attribute)
-            and node.func.attr == "forbid"
-        ):
-            for a in node.args:
-                if isinstance(a, ast.Constant) and isinstance(a.value, str):
-                    out.add(a.value)
-    return out
-
-
 def _defined_functions(source: str) -> list[str]:
     try:
         tree = ast.parse(source)
@@ -192,6 +173,9 @@ def load_plan(
 ) -> AssignmentPlan:
     """Read the regrade's plan from ``source_dir`` (``solutions/<assignment>``).
 
+    The worker blocks every ddglib function the solution cells define, every function the
+    notebook declares off limits (``G.off_limits(...)``, ``G.forbid(...)``: the same declaration
+    that traps them in the student's notebook) and the libigl functions that compute the same.
     ``regrade.toml`` (optional) may hold ``block`` (more ``"ddglib.module.name"`` functions the
     worker must not have, e.g. private helpers that compute the same thing), ``skip`` (a table
     ``grade_id = "reason"`` of test cells that cannot be replayed; their nbgrader score stands)
@@ -223,8 +207,9 @@ def load_plan(
                         path.stem, meta["grade_id"], float(meta.get("points", 0)), src, released
                     )
                 )
-                blocked |= _forbid_literals(src)
+                blocked |= set(grading.declared_off_limits(src))
             else:
+                blocked |= set(grading.declared_off_limits(src))  # the G.off_limits(...) cell
                 setup.append(_imports_only(src))
                 instr.append(src.strip())
                 instr_names |= _assigned_names(src) - _assigned_names(_imports_only(src))
