@@ -1051,6 +1051,7 @@ def compare(
     fields: tuple[str, ...] | None = None,
     geometry=None,
     uv_faces=None,
+    at=None,
     **kwargs,
 ):
     """Run ``ddglib.<name>`` and the student's ``name`` on the same input and compare the results.
@@ -1059,9 +1060,10 @@ def compare(
     a (named) tuple compared field by field (``fields`` names the entries of a plain tuple, e.g.
     ``("E", "F", "G")``). ``sign`` may be a dict from field name to sign mode (e.g.
     ``{"d1": "rows"}``). ``geometry=(V, F)`` and ``uv_faces`` are passed to :func:`check_array`
-    (a picture of the error on the mesh when an array result is wrong). ``mesh``, ``rtol``,
-    ``atol``, ``sign``, ``item``, ``time_limit``, ``fields``, ``geometry`` and ``uv_faces`` are
-    this helper's own keywords; the others go to both functions.
+    (a picture of the error on the mesh when an array result is wrong), ``at`` too (the input
+    behind each entry, named next to the worst one). ``mesh``, ``rtol``, ``atol``, ``sign``,
+    ``item``, ``time_limit``, ``fields``, ``geometry``, ``uv_faces`` and ``at`` are this helper's
+    own keywords; the others go to both functions.
 
     Returns None, so that a test cell ending with it shows no value (nbgrader reads a number
     shown by a test cell as partial credit); use :func:`call` for the student's result.
@@ -1086,11 +1088,24 @@ def compare(
         fields=fields,
         geometry=geometry,
         uv_faces=uv_faces,
+        at=at,
     )
 
 
 def _compare_value(
-    got, expected, *, what, mesh, rtol, atol, sign, item, fields=None, geometry=None, uv_faces=None
+    got,
+    expected,
+    *,
+    what,
+    mesh,
+    rtol,
+    atol,
+    sign,
+    item,
+    fields=None,
+    geometry=None,
+    uv_faces=None,
+    at=None,
 ):
     if sp.issparse(expected):
         check_sparse(got, expected, what=what, mesh=mesh, rtol=rtol, atol=atol)
@@ -1114,6 +1129,8 @@ def _compare_value(
             atol=atol,
             sign=sign,
             item=item,
+            geometry=geometry,
+            at=at,
         )
     elif isinstance(expected, tuple):
         fields = (
@@ -1138,6 +1155,8 @@ def _compare_value(
             atol=atol,
             sign=sign,
             item=item,
+            geometry=geometry,
+            at=at,
         )
     elif isinstance(expected, (bool, np.bool_)):
         if not isinstance(got, (bool, np.bool_)) or bool(got) != bool(expected):
@@ -1181,6 +1200,7 @@ def _compare_value(
             item=item,
             geometry=geometry,
             uv_faces=uv_faces,
+            at=at,
         )
 
 
@@ -1208,7 +1228,9 @@ def _swapped(got: list, expected: list, names: list[str], rtol, atol) -> tuple[s
     return None
 
 
-def _compare_fields(got, expected, names, *, what, mesh, rtol, atol, sign, item, at=None):
+def _compare_fields(
+    got, expected, names, *, what, mesh, rtol, atol, sign, item, at=None, geometry=None
+):
     """Compare several outputs; report every wrong one in one message, and name a swap."""
     pair = _swapped(got, expected, names, rtol, atol)
     if pair is not None:
@@ -1227,7 +1249,7 @@ def _compare_fields(got, expected, names, *, what, mesh, rtol, atol, sign, item,
                 if g is not None:
                     _fail(f"{what} ({name})", mesh, f"expected None, got {_type_name(g)}.")
                 continue
-            if at is not None and isinstance(e, np.ndarray) and e.ndim >= 1:
+            if isinstance(e, np.ndarray) and e.ndim >= 1 and e.dtype.kind in "fiub":
                 check_array(
                     g,
                     e,
@@ -1238,6 +1260,7 @@ def _compare_fields(got, expected, names, *, what, mesh, rtol, atol, sign, item,
                     sign=s if not isinstance(s, dict) else None,
                     item=item,
                     at=at,
+                    geometry=geometry,
                 )
                 continue
             _compare_value(
