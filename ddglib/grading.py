@@ -780,8 +780,9 @@ def check_array(
         detail = f"(expected row {_fmt(expected[row])}, got {_fmt(got[row])})"
     else:
         detail = f"(expected {_fmt(expected[worst])}, got {_fmt(got[worst])})"
-    hint = diagnose(g, e, bad, item=item, factor=sign is None)
-    hint += _unit_hint(g, e)
+    unit = _unit_hint(g, e)  # not normalized: the likeliest mistake, said alone
+    hint = (_scale_hint(g, e) if sign is None else "") if unit else ""
+    hint = hint + unit if unit else diagnose(g, e, bad, item=item, factor=sign is None)
     if geometry is not None:
         from .grading_figures import show_error_figure
 
@@ -1289,18 +1290,33 @@ def check_fields(
     sign=None,
     item: str | None = None,
     at=None,
+    fields: tuple[str, ...] | None = None,
 ):
     """Check several outputs of one result at once, and report every wrong one.
 
-    ``received`` is a dataclass, a named tuple or a plain tuple (then the keys of ``expected``
-    are its positions 0, 1, ...); ``expected`` maps each field to check to its expected value
-    (fields not named are not checked). Two outputs that are each other's expected value are
-    named as swapped. The other keywords are those of :func:`check_array`.
+    ``received`` is a dataclass, a named tuple, or a plain tuple whose entries ``fields`` names
+    (``fields=("distances", "closest")``); ``expected`` maps each output to check to its expected
+    value (outputs not named are not checked). Two outputs that are each other's expected value
+    are named as swapped. The other keywords are those of :func:`check_array`.
     """
     keys = list(expected)
+    if fields is not None:
+        if not isinstance(received, tuple) or len(received) != len(fields):
+            _fail(
+                what,
+                mesh,
+                f"expected a tuple of {len(fields)} values ({', '.join(fields)}), got "
+                f"{_type_name(received)}"
+                + (f" of length {len(received)}" if isinstance(received, tuple) else "")
+                + ".",
+            )
+        received = dict(zip(fields, received, strict=True))
     got = []
     for k in keys:
-        if isinstance(k, int):
+        if isinstance(received, dict):
+            ok = k in received
+            value = received.get(k)
+        elif isinstance(k, int):
             ok = isinstance(received, tuple) and k < len(received)
             value = received[k] if ok else None
         else:

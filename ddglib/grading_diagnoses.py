@@ -114,7 +114,7 @@ def offset_hint(got: np.ndarray, expected: np.ndarray, bad: np.ndarray) -> str:
     d = g - e
     if g.ndim == 2 and g.shape[1] <= 4 and g.shape[0] >= 2:
         rows = bad.any(axis=1)
-        if rows.sum() >= 2 and _fits(d[rows], np.broadcast_to(d[rows][0], d[rows].shape), scale):
+        if rows.sum() >= 3 and _fits(d[rows], np.broadcast_to(d[rows][0], d[rows].shape), scale):
             which = "Every row" if rows.all() else f"Each of the {int(rows.sum())} wrong rows"
             return (
                 f" {which} is off by the same vector {np.array2string(d[rows][0], precision=6)}"
@@ -125,6 +125,8 @@ def offset_hint(got: np.ndarray, expected: np.ndarray, bad: np.ndarray) -> str:
     db = d[bad]
     if not _fits(db, np.full(db.shape, db.flat[0]), scale):
         return ""
+    if bad.sum() < 3 and not name_constant(float(db.flat[0])):
+        return ""  # two equal errors are no evidence of an offset, unless it is a telling one
     which = "Every value is" if bad.all() else f"The {int(bad.sum())} wrong entries are all"
     return f" {which} off by the same amount, {_offset_words(float(db.flat[0]))}."
 
