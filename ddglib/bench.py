@@ -302,8 +302,10 @@ def _setup_mean(m: Mesh):
     # At boundary vertices the formula measures the boundary curve, not H (see
     # ddglib.mean_curvature_normal), and its sign there is a rounding accident: compare inside.
     inside = ~ddglib.boundary_vertex_mask(m.F, m.V.shape[0])
-    return (lambda: ddglib.mean_curvature(m.V, m.F)), (lambda: _igl_mean_curvature(m.V, m.F)), (
-        lambda a, b: _rel(a[inside], b[inside], floor=1.0 / _size(m.V))
+    return (
+        (lambda: ddglib.mean_curvature(m.V, m.F)),
+        (lambda: _igl_mean_curvature(m.V, m.F)),
+        (lambda a, b: _rel(a[inside], b[inside], floor=1.0 / _size(m.V))),
     )
 
 
@@ -382,9 +384,11 @@ def _setup_hausdorff(m: Mesh):
     W = _perturbed(m.V, m.F)
     # samples=1: exact distances from the vertices of each mesh to the other surface, which is
     # what igl.hausdorff computes.
-    return (lambda: ddglib.hausdorff_distance(m.V, m.F, W, m.F, samples=1)), (
-        lambda: igl.hausdorff(m.V, m.F, W, m.F)
-    ), (lambda a, b: _rel(a, b, floor=1e-3 * _size(m.V)))
+    return (
+        (lambda: ddglib.hausdorff_distance(m.V, m.F, W, m.F, samples=1)),
+        (lambda: igl.hausdorff(m.V, m.F, W, m.F)),
+        (lambda a, b: _rel(a, b, floor=1e-3 * _size(m.V))),
+    )
 
 
 OPERATIONS: dict[str, Operation] = {
@@ -397,10 +401,20 @@ OPERATIONS: dict[str, Operation] = {
         Operation("mass_matrix", _setup_mass, _rel),
         Operation("angle_defect", _setup_defect, _rel),
         Operation("mean_curvature", _setup_mean, _rel),
-        Operation("principal_taubin", _setup_principal("taubin"), _compare_principal,
-                  same=False, igl_key="principal_curvature"),
-        Operation("principal_rusinkiewicz", _setup_principal("rusinkiewicz"), _compare_principal,
-                  same=False, igl_key="principal_curvature"),
+        Operation(
+            "principal_taubin",
+            _setup_principal("taubin"),
+            _compare_principal,
+            same=False,
+            igl_key="principal_curvature",
+        ),
+        Operation(
+            "principal_rusinkiewicz",
+            _setup_principal("rusinkiewicz"),
+            _compare_principal,
+            same=False,
+            igl_key="principal_curvature",
+        ),
         Operation("harmonic_map", _setup_harmonic, _rel_up_to_rotation, needs_disk=True),
         Operation("lscm", _setup_lscm, _rel, needs_disk=True),
         Operation("hausdorff", _setup_hausdorff, _rel, max_faces=100_000),
@@ -636,8 +650,14 @@ def accuracy(faces: int = 80_000) -> list[Accuracy]:
             seconds = time.perf_counter() - t0
             err = np.concatenate([a - k1, b - k2])
             out.append(
-                Accuracy(surface, F.shape[0], method, float(np.sqrt(np.mean(err**2))),
-                         float(np.max(np.abs(err))), seconds)
+                Accuracy(
+                    surface,
+                    F.shape[0],
+                    method,
+                    float(np.sqrt(np.mean(err**2))),
+                    float(np.max(np.abs(err))),
+                    seconds,
+                )
             )
     return out
 
@@ -647,8 +667,16 @@ def accuracy(faces: int = 80_000) -> list[Accuracy]:
 # ---------------------------------------------------------------------------------------------
 
 COLUMNS = (
-    "operation", "mesh", "faces", "ddglib s", "libigl s", "ratio", "ddglib µs/face",
-    "ddglib MiB", "libigl MiB", "agreement",
+    "operation",
+    "mesh",
+    "faces",
+    "ddglib s",
+    "libigl s",
+    "ratio",
+    "ddglib µs/face",
+    "ddglib MiB",
+    "libigl MiB",
+    "agreement",
 )
 
 
@@ -676,12 +704,15 @@ def _format_row(row: Row) -> str:
 
 
 def _markdown(header, lines) -> str:
-    widths = [max(len(h), *(len(c[i]) for c in lines)) if lines else len(h) for i, h in
-              enumerate(header)]
+    widths = [
+        max(len(h), *(len(c[i]) for c in lines)) if lines else len(h) for i, h in enumerate(header)
+    ]
     out = ["| " + " | ".join(h.ljust(w) for h, w in zip(header, widths, strict=True)) + " |"]
     out.append("|" + "|".join("-" * (w + 2) for w in widths) + "|")
-    out += ["| " + " | ".join(c.ljust(w) for c, w in zip(cells, widths, strict=True)) + " |"
-            for cells in lines]
+    out += [
+        "| " + " | ".join(c.ljust(w) for c, w in zip(cells, widths, strict=True)) + " |"
+        for cells in lines
+    ]
     return "\n".join(out)
 
 
@@ -692,10 +723,20 @@ def format_table(rows: list[Row]) -> str:
 
 def format_accuracy(results: list[Accuracy]) -> str:
     header = ("surface", "faces", "method", "RMS error", "max error", "seconds")
-    return _markdown(header, [
-        [a.surface, f"{a.faces:,}", a.method, f"{a.rms:.2e}", f"{a.max:.2e}", f"{a.seconds:.3f}"]
-        for a in results
-    ])
+    return _markdown(
+        header,
+        [
+            [
+                a.surface,
+                f"{a.faces:,}",
+                a.method,
+                f"{a.rms:.2e}",
+                f"{a.max:.2e}",
+                f"{a.seconds:.3f}",
+            ]
+            for a in results
+        ],
+    )
 
 
 def check_targets(rows: list[Row], acc: list[Accuracy] | None = None) -> list[tuple[bool, str]]:
@@ -719,8 +760,13 @@ def check_targets(rows: list[Row], acc: list[Accuracy] | None = None) -> list[tu
             if len(per) > 1:
                 us = [r.us_per_face for r in per]
                 spread = max(us) / min(us)
-                out.append((spread <= 1.5, f"{name}: time per face spread {spread:.2f}x <= 1.5x "
-                            f"({_short(min(r.faces for r in per))}..{_short(top)} faces)"))
+                out.append(
+                    (
+                        spread <= 1.5,
+                        f"{name}: time per face spread {spread:.2f}x <= 1.5x "
+                        f"({_short(min(r.faces for r in per))}..{_short(top)} faces)",
+                    )
+                )
     for r in rows:
         if r.operation in ("harmonic_map", "lscm") and r.faces >= 150_000:
             out.append((r.ratio <= 1.0, f"{r.operation}: ratio {r.ratio:.2f} <= 1 on {r.mesh}"))
@@ -732,15 +778,25 @@ def check_targets(rows: list[Row], acc: list[Accuracy] | None = None) -> list[tu
         )
         if large and r.ddglib_peak is not None and r.libigl_peak is not None:
             q = r.ddglib_peak / max(r.libigl_peak, 2**20)
-            out.append((q <= 1.5, f"{r.operation}: peak {_mib(r.ddglib_peak)} MiB <= 1.5 x "
-                        f"libigl's {_mib(r.libigl_peak)} on {r.mesh}"))
+            out.append(
+                (
+                    q <= 1.5,
+                    f"{r.operation}: peak {_mib(r.ddglib_peak)} MiB <= 1.5 x "
+                    f"libigl's {_mib(r.libigl_peak)} on {r.mesh}",
+                )
+            )
     if acc:
         for surface in sorted({a.surface for a in acc}):
             ref = next(a for a in acc if a.surface == surface and a.method.startswith("igl"))
             for a in acc:
                 if a.surface == surface and a is not ref:
-                    out.append((a.rms <= ref.rms, f"{a.method} on the {surface}: RMS error "
-                                f"{a.rms:.2e} <= libigl's {ref.rms:.2e}"))
+                    out.append(
+                        (
+                            a.rms <= ref.rms,
+                            f"{a.method} on the {surface}: RMS error "
+                            f"{a.rms:.2e} <= libigl's {ref.rms:.2e}",
+                        )
+                    )
     return out
 
 
@@ -754,29 +810,65 @@ def _parser() -> argparse.ArgumentParser:
         prog="python -m ddglib.bench",
         description="Time ddglib against libigl on icospheres, a disk and real meshes.",
     )
-    p.add_argument("--sizes", nargs="+", default=None, metavar="FACES",
-                   help="icosphere face counts, e.g. 20k 1.3M (nearest subdivision level); "
-                   f"default {' '.join(DEFAULT_SIZES)}")
-    p.add_argument("--ops", nargs="+", default=None, choices=list(OPERATIONS), metavar="OP",
-                   help="operations to run (default all): " + ", ".join(OPERATIONS))
-    p.add_argument("--repeats", type=int, default=None,
-                   help="calls per (operation, library); the minimum is reported (default 3)")
-    p.add_argument("--budget", type=float, default=20.0,
-                   help="stop repeating a call once it has used this many seconds (default 20)")
-    p.add_argument("--disk-vertices", type=int, default=None,
-                   help="vertices of the disk for harmonic_map and lscm (default 100000; 0: none)")
-    p.add_argument("--real", nargs="*", default=None, metavar="PATH",
-                   help="real mesh files (default: the meshes shipped beside the kit, if present;"
-                   " give no path for none)")
-    p.add_argument("--hausdorff-max-faces", type=_face_count, default=None, metavar="FACES",
-                   help="largest mesh for the Hausdorff distance (default 100k: libigl's "
-                   "takes a minute at 1.3M)")
+    p.add_argument(
+        "--sizes",
+        nargs="+",
+        default=None,
+        metavar="FACES",
+        help="icosphere face counts, e.g. 20k 1.3M (nearest subdivision level); "
+        f"default {' '.join(DEFAULT_SIZES)}",
+    )
+    p.add_argument(
+        "--ops",
+        nargs="+",
+        default=None,
+        choices=list(OPERATIONS),
+        metavar="OP",
+        help="operations to run (default all): " + ", ".join(OPERATIONS),
+    )
+    p.add_argument(
+        "--repeats",
+        type=int,
+        default=None,
+        help="calls per (operation, library); the minimum is reported (default 3)",
+    )
+    p.add_argument(
+        "--budget",
+        type=float,
+        default=20.0,
+        help="stop repeating a call once it has used this many seconds (default 20)",
+    )
+    p.add_argument(
+        "--disk-vertices",
+        type=int,
+        default=None,
+        help="vertices of the disk for harmonic_map and lscm (default 100000; 0: none)",
+    )
+    p.add_argument(
+        "--real",
+        nargs="*",
+        default=None,
+        metavar="PATH",
+        help="real mesh files (default: the meshes shipped beside the kit, if present;"
+        " give no path for none)",
+    )
+    p.add_argument(
+        "--hausdorff-max-faces",
+        type=_face_count,
+        default=None,
+        metavar="FACES",
+        help="largest mesh for the Hausdorff distance (default 100k: libigl's "
+        "takes a minute at 1.3M)",
+    )
     p.add_argument("--no-memory", action="store_true", help="skip the peak-memory measurement")
-    p.add_argument("--no-accuracy", action="store_true",
-                   help="skip the principal-curvature accuracy table")
-    p.add_argument("--quick", action="store_true",
-                   help="small run for a quick look: 20k and 80k faces, a 20k-vertex disk, "
-                   "1 repeat")
+    p.add_argument(
+        "--no-accuracy", action="store_true", help="skip the principal-curvature accuracy table"
+    )
+    p.add_argument(
+        "--quick",
+        action="store_true",
+        help="small run for a quick look: 20k and 80k faces, a 20k-vertex disk, 1 repeat",
+    )
     p.add_argument("--json", metavar="PATH", help="also write the rows to this JSON file")
     return p
 
@@ -792,13 +884,24 @@ def main(argv=None) -> int:
 
     import scipy
 
-    print(f"# ddglib vs libigl {version('libigl')}: numpy {np.__version__}, "
-          f"scipy {scipy.__version__}, {os.cpu_count()} cores, repeats {repeats}, "
-          f"budget {args.budget:g} s", flush=True)
+    print(
+        f"# ddglib vs libigl {version('libigl')}: numpy {np.__version__}, "
+        f"scipy {scipy.__version__}, {os.cpu_count()} cores, repeats {repeats}, "
+        f"budget {args.budget:g} s",
+        flush=True,
+    )
     t0 = time.perf_counter()
-    rows = run(sizes, args.ops, repeats, args.budget, not args.no_memory, args.real,
-               disk_vertices, args.hausdorff_max_faces,
-               log=lambda line: print("  " + line, flush=True))
+    rows = run(
+        sizes,
+        args.ops,
+        repeats,
+        args.budget,
+        not args.no_memory,
+        args.real,
+        disk_vertices,
+        args.hausdorff_max_faces,
+        log=lambda line: print("  " + line, flush=True),
+    )
     print("\n" + format_table(rows) + "\n")
     acc = None
     if not args.no_accuracy:
@@ -810,8 +913,7 @@ def main(argv=None) -> int:
         print(f"  [{'met' if met else 'MISSED'}] {text}")
     print(f"\nTotal {time.perf_counter() - t0:.0f} s")
     if args.json:
-        payload = {"rows": [asdict(r) for r in rows],
-                   "accuracy": [asdict(a) for a in acc or []]}
+        payload = {"rows": [asdict(r) for r in rows], "accuracy": [asdict(a) for a in acc or []]}
         Path(args.json).write_text(json.dumps(payload, indent=1))
     return 0
 

@@ -1291,13 +1291,15 @@ def check_fields(
     item: str | None = None,
     at=None,
     fields: tuple[str, ...] | None = None,
+    geometry=None,
 ):
     """Check several outputs of one result at once, and report every wrong one.
 
     ``received`` is a dataclass, a named tuple, or a plain tuple whose entries ``fields`` names
     (``fields=("distances", "closest")``); ``expected`` maps each output to check to its expected
     value (outputs not named are not checked). Two outputs that are each other's expected value
-    are named as swapped. The other keywords are those of :func:`check_array`.
+    are named as swapped. The other keywords are those of :func:`check_array` (``geometry``
+    draws the error of a wrong per-vertex or per-face output on the mesh).
     """
     keys = list(expected)
     if fields is not None:
@@ -1336,6 +1338,7 @@ def check_fields(
         sign=sign,
         item=item,
         at=at,
+        geometry=geometry,
     )
 
 

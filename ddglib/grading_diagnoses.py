@@ -82,6 +82,8 @@ def factor_hint(got: np.ndarray, expected: np.ndarray) -> str:
     if mask.sum() < 2:
         return ""
     c = float(np.dot(g[mask], e[mask]) / np.dot(e[mask], e[mask]))
+    if abs(c) <= 1e-9:  # all zeros: an offset, or an unfinished function, says more
+        return ""
     if abs(c - 1) <= 1e-6 or not _fits(g, c * e, max(top, 1e-300)):
         return ""
     if abs(c + 1) < 1e-6:

@@ -6,6 +6,9 @@ test cell's outputs and appears in the feedback next to the message): the mesh c
 error ``|got - expected|`` (rows of an ``(n, k)`` result reduced by their norm), or, for a
 parametrization, the triangles it flips. Drawing is best effort: without pyvista, without an
 OpenGL context or outside a notebook no image is shown, and the verdict is the same.
+
+:func:`compare_on_mesh` and :func:`compare_maps` draw a student's own result next to the
+expected one (and their difference) for the "see your result" cells of the exercises.
 """
 
 from __future__ import annotations
@@ -17,7 +20,14 @@ import numpy as np
 
 from .validation import DDGInputError, as_mesh
 
-__all__ = ["error_values", "error_image", "flipped_faces_image", "show_error_figure"]
+__all__ = [
+    "error_values",
+    "error_image",
+    "flipped_faces_image",
+    "show_error_figure",
+    "compare_on_mesh",
+    "compare_maps",
+]
 
 _WINDOW = (560, 420)
 
@@ -210,3 +220,127 @@ def show_error_figure(V, F, got, expected, *, title: str, uv_faces=None) -> bool
     except Exception:  # drawing is best effort; the message alone is the verdict
         return shown
     return shown
+
+
+def _student_array(got, expected, name: str) -> np.ndarray | None:
+    """The student's result as a float array of the expected shape, or None (said why)."""
+    try:
+        g = np.asarray(got, dtype=np.float64)
+    except (TypeError, ValueError):
+        print(
+            f"{name}: your result is a {type(got).__name__}, not an array of numbers: "
+            "nothing to draw"
+        )
+        return None
+    if g.shape != np.shape(expected):
+        print(
+            f"{name}: your result has shape {g.shape}, the expected one {np.shape(expected)}: "
+            "nothing to draw (the test above says more)"
+        )
+        return None
+    return g
+
+
+def compare_on_mesh(
+    V, F, got, expected, *, title: str, scalar_bar_title: str = "value", show: bool = True
+):
+    """Draw a per-vertex (or per-face) result on the mesh next to the expected one and the error.
+
+    Three linked views: the student's values and the expected ones on one colour scale (diverging
+    and centred at 0 when the expected values change sign), and ``|got - expected|``.
+
+    Parameters
+    ----------
+    V : (n, 3) float64 array
+    F : (m, 3) int64 array
+    got, expected : (n,) or (m,) arrays
+        The student's result and the reference.
+    title : str
+        Names the quantity and the mesh; printed above the views.
+    scalar_bar_title : str
+        The quantity's symbol, in the view titles and on the colour bars (plain ASCII).
+    show : bool
+        Show the views (in the notebook) before returning.
+
+    Returns
+    -------
+    pyvista.Plotter or None
+        None, with a printed sentence, when ``got`` cannot be drawn (wrong shape, not numbers).
+    """
+    from . import viz
+
+    e = np.asarray(expected, dtype=np.float64)
+    g = _student_array(got, e, title)
+    if g is None:
+        return None
+    finite = np.concatenate([e[np.isfinite(e)], g[np.isfinite(g)]])
+    low, high = (float(finite.min()), float(finite.max())) if finite.size else (0.0, 1.0)
+    signed = e.min(initial=0.0) < 0 < e.max(initial=0.0)
+    if signed:
+        top = max(abs(low), abs(high))
+        low, high = -top, top
+    bad = ~np.isfinite(g)
+    if bad.any():
+        print(f"{title}: {int(bad.sum())} of your values are NaN or infinite (drawn as 0)")
+        g = np.where(bad, 0.0, g)
+    err = np.abs(g - e)
+    worst = float(np.nanmax(err)) if np.isfinite(err).any() else 0.0
+    common = {
+        "clim": (low, high if high > low else low + 1.0),
+        "cmap": "RdBu_r" if signed else None,
+    }
+    name = scalar_bar_title
+    views = [
+        {"scalars": g, "title": f"your {name}", "scalar_bar_title": name, **common},
+        {"scalars": e, "title": f"expected {name} (ddglib)", "scalar_bar_title": name, **common},
+        {
+            "scalars": np.where(np.isfinite(err), err, worst),
+            "title": f"difference, at most {worst:.2g}",
+            "scalar_bar_title": "difference",
+            "clim": (0.0, worst if worst > 0 else 1.0),
+            "cmap": "magma_r",
+            "scalar_bar_args": {**viz._scalar_bar_args("difference"), "fmt": "%.2g"},
+        },
+    ]
+    print(title)
+    return viz.show_meshes(
+        [{"V": V, "F": F, **view} for view in views], show=show, window_size=(1260, 420)
+    )
+
+
+def compare_maps(F, got, expected, *, title: str, show: bool = True):
+    """Draw a student's parametrization next to the expected one, flipped triangles filled.
+
+    Parameters
+    ----------
+    F : (m, 3) int64 array
+    got, expected : (n, 2) arrays
+        The student's UV coordinates and the reference's.
+    title : str
+        Names the map and the mesh.
+    show : bool
+        Show the figure (``plt.show()``) before returning.
+
+    Returns
+    -------
+    matplotlib.figure.Figure or None
+        None, with a printed sentence, when ``got`` cannot be drawn.
+    """
+    import matplotlib.pyplot as plt
+
+    from . import viz
+
+    e = np.asarray(expected, dtype=np.float64)
+    g = _student_array(got, e, title)
+    if g is None:
+        return None
+    fig, axes = plt.subplots(1, 2, figsize=(10.5, 4.8), constrained_layout=True)
+    for ax, uv, who in ((axes[0], g, "yours"), (axes[1], e, "expected (ddglib)")):
+        area = viz._signed_uv_areas(uv, np.asarray(F, dtype=np.int64))
+        flipped = (1.0 if area.sum() >= 0 else -1.0) * area <= 0
+        viz.plot_uv(uv, F, ax=ax, flipped=flipped, title=f"{who}: {int(flipped.sum())} flipped")
+    worst = float(np.nanmax(np.linalg.norm(g - e, axis=1))) if len(e) else 0.0
+    fig.suptitle(f"{title} (largest distance between yours and expected: {worst:.2g})")
+    if show:
+        plt.show()
+    return fig

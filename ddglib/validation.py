@@ -43,11 +43,15 @@ def _to_array(x, name: str) -> np.ndarray:
     except (ValueError, TypeError) as err:  # ragged lists
         raise DDGInputError(f"{name} could not be read as an array: {err}") from None
     if a.dtype == object:
-        raise DDGInputError(f"{name} could not be read as a numeric array (ragged rows or non-numbers)")
+        raise DDGInputError(
+            f"{name} could not be read as a numeric array (ragged rows or non-numbers)"
+        )
     return a
 
 
-def as_vertices(V, name: str = "V", dim: int | tuple[int, ...] = 3, allow_empty: bool = False) -> np.ndarray:
+def as_vertices(
+    V, name: str = "V", dim: int | tuple[int, ...] = 3, allow_empty: bool = False
+) -> np.ndarray:
     """Return ``V`` as a C-contiguous float64 array of shape (n, dim) with finite entries.
 
     ``dim`` may be a tuple of accepted column counts, e.g. ``(2, 3)`` for planar or space points.
@@ -100,12 +104,16 @@ def as_faces(
         raise DDGInputError(f"{name} should hold integer vertex indices, got dtype {a.dtype}")
     if a.dtype.kind == "f":
         if not np.isfinite(a).all() or not np.all(a == np.round(a)):
-            raise DDGInputError(f"{name} should hold integer vertex indices, got non-integer {a.dtype} values")
+            raise DDGInputError(
+                f"{name} should hold integer vertex indices, got non-integer {a.dtype} values"
+            )
     a = np.ascontiguousarray(a, dtype=np.int64)
     lo, hi = int(a.min()), int(a.max())
     if lo < 0:
         row = int(np.flatnonzero((a < 0).any(axis=1))[0])
-        raise DDGInputError(f"{name} holds negative vertex index {lo}; first bad face is row {row}: {a[row]}")
+        raise DDGInputError(
+            f"{name} holds negative vertex index {lo}; first bad face is row {row}: {a[row]}"
+        )
     if hi >= n_vertices:
         row = int(np.flatnonzero((a >= n_vertices).any(axis=1))[0])
         raise DDGInputError(
@@ -122,7 +130,9 @@ def as_faces(
     return a
 
 
-def as_mesh(V, F, *, nondegenerate: bool = False, rtol_area: float = 1e-14) -> tuple[np.ndarray, np.ndarray]:
+def as_mesh(
+    V, F, *, nondegenerate: bool = False, rtol_area: float = 1e-14
+) -> tuple[np.ndarray, np.ndarray]:
     """Check a triangle mesh and return ``(V, F)`` as float64 (n, 3) and int64 (m, 3).
 
     With ``nondegenerate=True`` also reject faces of (numerically) zero area: area below
@@ -146,7 +156,9 @@ def as_mesh(V, F, *, nondegenerate: bool = False, rtol_area: float = 1e-14) -> t
     return V, F
 
 
-def as_points(P, name: str = "P", dims: tuple[int, ...] = (2, 3), min_points: int = 2) -> np.ndarray:
+def as_points(
+    P, name: str = "P", dims: tuple[int, ...] = (2, 3), min_points: int = 2
+) -> np.ndarray:
     """Return a polyline / point sample ``P`` as float64 (n, d) with d in ``dims`` and n >= min_points."""
     a = as_vertices(P, name, dim=dims)
     if a.shape[0] < min_points:
