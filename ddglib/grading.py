@@ -629,26 +629,29 @@ def _unit_hint(got: np.ndarray, expected: np.ndarray) -> str:
     )
 
 
+def _point(p) -> str:
+    """A point (or a few numbers) on one line: ``(0.0412, -1.5, 2)``."""
+    a = np.asarray(p, dtype=np.float64).ravel()
+    return "(" + ", ".join(f"{x:.4g}" for x in a) + ")" if a.size <= 6 else _fmt(p)
+
+
 def _location(idx: tuple[int, ...], at, geometry, n_rows: int) -> str:
     """Where entry ``idx`` of a result lives, so that a student can reproduce a hidden input."""
     if at is not None:
         label, values = at if isinstance(at, tuple) and len(at) == 2 else ("input", at)
         values = np.asarray(values)
         lead = values.ndim - 1 if values.ndim > 1 else values.ndim
-        if (
-            lead
-            and len(idx) >= lead
-            and all(i < n for i, n in zip(idx, values.shape, strict=False))
-        ):
-            return f" ({label} {_fmt(values[idx[:lead]])})"
+        inside = all(i < n for i, n in zip(idx, values.shape, strict=False))
+        if lead and len(idx) >= lead and inside:
+            return f" ({label} {_point(values[idx[:lead]])})"
         return ""
     if geometry is not None and idx:
         V, F = (np.asarray(x) for x in geometry)
         i = idx[0]
         if n_rows == len(V) and i < len(V):
-            return f" (the vertex at {_fmt(V[i])})"
+            return f" (the vertex at {_point(V[i])})"
         if n_rows == len(F) and i < len(F) and F.ndim == 2 and F.max(initial=-1) < len(V):
-            return f" (the face with corners at {_fmt(V[F[i]])})"
+            return f" (the face with corners {', '.join(_point(V[j]) for j in F[i])})"
     return ""
 
 

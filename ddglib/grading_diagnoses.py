@@ -1,11 +1,12 @@
 """What a wrong result most likely is: the sentences :mod:`ddglib.grading` adds to a verdict.
 
 A wrong array is often the right one with a simple mistake on top: a constant factor (often a
-recognizable one, ``2/π²``), a flipped sign, a constant offset (``π``: a boundary term), the right
-values in another order (a vertex numbering, an off-by-one shift), swapped columns, the
-transpose, or a map that is the mirror image or a rotation of the expected one. Each function
-here tests one such explanation exactly (to a relative ``1e-6``) and returns the sentence that
-names it, or ``""``; :func:`diagnose` tries them in that order and returns the first that fits.
+recognizable one, ``2/π²``), a flipped sign, a constant offset (``π``: a boundary term), an
+off-by-one shift, the reverse order, swapped columns, the transpose, a map that is the mirror
+image or a rotation of the expected one, or the right values in another order (a vertex
+numbering). Each function here tests one such explanation exactly (to a relative ``1e-6``) and
+returns the sentence that names it, or ``""``; :func:`diagnose` tries them in that order and
+returns the first that fits.
 
 >>> diagnose(np.array([0.5, 1.0, 1.5]) + np.pi, np.array([0.5, 1.0, 1.5]))
 ' Every value is off by the same amount, 3.14159 = π (an angle off by π: a boundary term?).'
@@ -18,7 +19,15 @@ from fractions import Fraction
 
 import numpy as np
 
-__all__ = ["name_constant", "diagnose", "factor_hint", "offset_hint", "order_hint", "motion_hint"]
+__all__ = [
+    "name_constant",
+    "diagnose",
+    "factor_hint",
+    "offset_hint",
+    "order_hint",
+    "motion_hint",
+    "permutation_hint",
+]
 
 _REL = 1e-6  # how exactly a simple explanation must fit
 
@@ -142,7 +151,7 @@ def _plural(item: str) -> str:
 
 
 def order_hint(got: np.ndarray, expected: np.ndarray, item: str | None = None) -> str:
-    """The right values in another order: shifted, reversed, permuted, swapped, transposed."""
+    """The right values in another order: shifted, reversed, swapped columns, transposed."""
     g, e = got.astype(np.float64), expected.astype(np.float64)
     if g.ndim == 0 or g.shape[0] < 2 or g.shape != e.shape:
         return ""
@@ -170,6 +179,16 @@ def order_hint(got: np.ndarray, expected: np.ndarray, item: str | None = None) -
                 return f" Your columns are the expected ones in the order {list(p)}."
     if g.ndim == 2 and g.shape[0] == g.shape[1] and _fits(g.T, e, scale):
         return " It is the transpose of the expected array (rows and columns exchanged)."
+    return ""
+
+
+def permutation_hint(got: np.ndarray, expected: np.ndarray, item: str | None = None) -> str:
+    """The right values (rows) in another order, not a simple shift."""
+    g, e = got.astype(np.float64), expected.astype(np.float64)
+    if g.ndim == 0 or g.shape != e.shape:
+        return ""
+    scale = max(1.0, float(np.abs(e).max(initial=0.0)))
+    things = _plural(item) if item else ("rows" if g.ndim > 1 else "entries")
     if g.shape[0] > 2:
         r = np.random.default_rng(0).normal(size=_rows(g).shape[1])
         gi, ei = np.argsort(_rows(g) @ r, kind="stable"), np.argsort(_rows(e) @ r, kind="stable")
@@ -198,7 +217,7 @@ def motion_hint(got: np.ndarray, expected: np.ndarray) -> str:
     scaled = "" if abs(s - 1) < 1e-6 else f", scaled by {s:.6g},"
     if np.linalg.det(Q) < 0:
         return (
-            f" Your map is the mirror image of the expected one (reflected{scaled} across a line "
+            f" Your map is mirrored: the mirror image of the expected one (reflected{scaled} across a line "
             "or plane): an orientation mistake, such as a flipped area term or sign?"
         )
     if np.allclose(Q, np.eye(g.shape[1]), atol=1e-6):
@@ -230,4 +249,5 @@ def diagnose(
         or offset_hint(got, expected, bad)
         or order_hint(got, expected, item)
         or motion_hint(got, expected)
+        or permutation_hint(got, expected, item)
     )

@@ -338,7 +338,10 @@ def compare_maps(F, got, expected, *, title: str, show: bool = True):
     for ax, uv, who in ((axes[0], g, "yours"), (axes[1], e, "expected (ddglib)")):
         area = viz._signed_uv_areas(uv, np.asarray(F, dtype=np.int64))
         flipped = (1.0 if area.sum() >= 0 else -1.0) * area <= 0
-        viz.plot_uv(uv, F, ax=ax, flipped=flipped, title=f"{who}: {int(flipped.sum())} flipped")
+        mirrored = ", mirrored (clockwise)" if area.sum() < 0 else ""
+        viz.plot_uv(
+            uv, F, ax=ax, flipped=flipped, title=f"{who}: {int(flipped.sum())} flipped{mirrored}"
+        )
     worst = float(np.nanmax(np.linalg.norm(g - e, axis=1))) if len(e) else 0.0
     fig.suptitle(f"{title} (largest distance between yours and expected: {worst:.2g})")
     if show:
