@@ -51,6 +51,7 @@ __all__ = [
     "signed_area",
     "fit_circle",
     "helix",
+    "polynomial_curve",
     "frenet_frame",
     "osculating_circle",
     "signed_curvature",
@@ -410,6 +411,66 @@ def helix(a: float = 1.0, b: float = 1.0):
         return np.stack([a * np.sin(t), -a * np.cos(t), np.zeros_like(t)], axis=-1)
 
     return gamma, gamma_t, gamma_tt, gamma_ttt
+
+
+def polynomial_curve(coefficients):
+    """The polynomial curve ``γ(t) = Σ_k c_k t^k`` and its first three derivatives.
+
+    Parameters
+    ----------
+    coefficients : (m, d) array_like, d = 2 or 3, m >= 1
+        Row k is the vector coefficient ``c_k`` of ``t^k``.
+
+    Returns
+    -------
+    tuple of four callables
+        ``(gamma, gamma_t, gamma_tt, gamma_ttt)``, each mapping t of shape (k,) to (k, d), ready
+        for :func:`frenet_frame`, :func:`osculating_circle` and :func:`signed_curvature`.
+
+    Notes
+    -----
+    The derivatives are exact, :math:`\\gamma^{(j)}(t) = \\sum_{k \\ge j} \frac{k!}{(k-j)!}\\,
+    c_k\\, t^{k-j}`. Examples with closed forms: the parabola ``(t, t²)`` has curvature
+    :math:`2/(1 + 4t^2)^{3/2}` (2 at its vertex, where the osculating circle has radius 1/2 and
+    centre (0, 1/2)); the twisted cubic ``(t, t², t³)`` has
+    :math:`\\kappa = 2\\sqrt{9t^4 + 9t^2 + 1}/(1 + 4t^2 + 9t^4)^{3/2}` and
+    :math:`\tau = 3/(9t^4 + 9t^2 + 1)`. Unlike :func:`helix`, the speed varies along them.
+
+    Examples
+    --------
+    >>> gamma, *_ = polynomial_curve([[0, 0], [1, 0], [0, 1]])   # the parabola (t, t^2)
+    >>> gamma([2.0])
+    array([[2., 4.]])
+    >>> fr = frenet_frame(polynomial_curve([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]]), t=[0.0])
+    >>> float(fr.kappa[0]), float(fr.tau[0])   # the twisted cubic at t = 0
+    (2.0, 3.0)
+    """
+    try:
+        C = np.asarray(coefficients, dtype=np.float64)
+    except (TypeError, ValueError) as err:
+        raise DDGInputError(
+            f"coefficients could not be read as an array of numbers: {err}"
+        ) from None
+    if C.ndim != 2 or C.shape[0] < 1 or C.shape[1] not in (2, 3):
+        raise DDGInputError(
+            f"coefficients should have shape (m, 2) or (m, 3), one row per power of t; "
+            f"got shape {C.shape}"
+        )
+    if not np.isfinite(C).all():
+        raise DDGInputError("coefficients has NaN or inf entries")
+    derivs = [C]
+    for _ in range(3):  # d/dt of sum c_k t^k: the row of t^(k-1) gets k c_k
+        D = derivs[-1]
+        derivs.append(D[1:] * np.arange(1, len(D))[:, None] if len(D) > 1 else np.zeros_like(C[:1]))
+
+    def evaluate(D):
+        def fn(t):
+            t = np.asarray(t, dtype=float)
+            return np.vander(np.atleast_1d(t), len(D), increasing=True) @ D
+
+        return fn
+
+    return tuple(evaluate(D) for D in derivs)
 
 
 def _as_parameter(t) -> np.ndarray:

@@ -1,5 +1,7 @@
 """ddglib.curves: hand-derived values, convergence, scaling laws, flow invariants, error paths."""
 
+import re
+
 import numpy as np
 import pytest
 
@@ -13,6 +15,7 @@ from ddglib.curves import (
     frenet_frame,
     helix,
     osculating_circle,
+    polynomial_curve,
     resample_by_arc_length,
     signed_area,
     signed_curvature,
@@ -638,3 +641,48 @@ def test_signed_curvature_errors():
         signed_curvature(helix(), t=[0.0])
     with pytest.raises(DDGInputError, match="repeated consecutive"):
         signed_curvature([[0, 0], [1, 0], [1, 0], [2, 1], [3, 3.0]])
+
+
+# ---------------------------------------------------------------------------------------------
+# polynomial_curve: exact derivatives, closed forms
+# ---------------------------------------------------------------------------------------------
+
+
+def test_polynomial_curve_twisted_cubic_has_the_closed_forms():
+    t = np.linspace(-1.5, 1.5, 41)
+    fr = frenet_frame(polynomial_curve([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]]), t=t)
+    kappa = 2 * np.sqrt(9 * t**4 + 9 * t**2 + 1) / (1 + 4 * t**2 + 9 * t**4) ** 1.5
+    np.testing.assert_allclose(fr.kappa, kappa, rtol=1e-12)
+    np.testing.assert_allclose(fr.tau, 3 / (9 * t**4 + 9 * t**2 + 1), rtol=1e-12)
+
+
+def test_polynomial_curve_derivatives_match_finite_differences():
+    C = np.random.default_rng(4).normal(size=(5, 3))
+    curve = polynomial_curve(C)
+    t, h = np.linspace(-1.0, 1.0, 9), 1e-5
+    for lower, higher in zip(curve[:-1], curve[1:], strict=True):
+        np.testing.assert_allclose(
+            (lower(t + h) - lower(t - h)) / (2 * h), higher(t), rtol=1e-7, atol=1e-7
+        )
+    assert curve[3](t).shape == (9, 3)
+    np.testing.assert_allclose(polynomial_curve([[1.0, 2.0]])[1](t), 0.0)  # a constant
+
+
+def test_polynomial_curve_parabola_osculating_circle():
+    center, radius = osculating_circle(polynomial_curve([[0, 0], [1, 0], [0, 1]]), t=[0.0, 1.0])
+    np.testing.assert_allclose(radius, [0.5, 5**1.5 / 2], rtol=1e-12)
+    np.testing.assert_allclose(center[0], [0.0, 0.5], atol=1e-15)
+
+
+@pytest.mark.parametrize(
+    "bad, words",
+    [
+        ([1.0, 2.0], "shape (m, 2) or (m, 3)"),
+        ([[1, 2, 3, 4]], "got shape (1, 4)"),
+        ([[np.nan, 0.0]], "NaN"),
+        ([["a", "b"]], "could not be read"),
+    ],
+)
+def test_polynomial_curve_refuses_bad_coefficients(bad, words):
+    with pytest.raises(DDGInputError, match=re.escape(words)):
+        polynomial_curve(bad)
