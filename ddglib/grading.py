@@ -632,6 +632,8 @@ def _unit_hint(got: np.ndarray, expected: np.ndarray) -> str:
 def _point(p) -> str:
     """A point (or a few numbers) on one line: ``(0.0412, -1.5, 2)``."""
     a = np.asarray(p, dtype=np.float64).ravel()
+    if a.size == 1:
+        return f"{a[0]:.6g}"
     return "(" + ", ".join(f"{x:.4g}" for x in a) + ")" if a.size <= 6 else _fmt(p)
 
 
