@@ -779,7 +779,11 @@ def check_array(
         return
     worst = np.unravel_index(int(np.argmax(np.where(bad, err - tol, -np.inf))), err.shape)
     worst = tuple(int(i) for i in worst)
-    place = _where(worst, item, err.shape) + _location(worst, at, geometry, got.shape[0])
+    try:
+        where = _location(worst, at, geometry, got.shape[0])
+    except Exception:  # a malformed geometry or at: the verdict stands without the position
+        where = ""
+    place = _where(worst, item, err.shape) + where
     if got.ndim == 2 and got.shape[1] <= 4:
         row = worst[0]
         detail = f"(expected row {_fmt(expected[row])}, got {_fmt(got[row])})"

@@ -128,7 +128,8 @@ def offset_hint(got: np.ndarray, expected: np.ndarray, bad: np.ndarray) -> str:
         if rows.sum() >= 3 and _fits(d[rows], np.broadcast_to(d[rows][0], d[rows].shape), scale):
             which = "Every row" if rows.all() else f"Each of the {int(rows.sum())} wrong rows"
             return (
-                f" {which} is off by the same vector {np.array2string(d[rows][0], precision=6)}"
+                f" {which} is off by the same vector "
+                f"({', '.join(f'{x:.6g}' for x in d[rows][0])})"
                 " (a translation, or a constant added to each coordinate?)."
             )
     if bad.sum() < 2:
@@ -217,8 +218,8 @@ def motion_hint(got: np.ndarray, expected: np.ndarray) -> str:
     scaled = "" if abs(s - 1) < 1e-6 else f", scaled by {s:.6g},"
     if np.linalg.det(Q) < 0:
         return (
-            f" Your map is mirrored: the mirror image of the expected one (reflected{scaled} across a line "
-            "or plane): an orientation mistake, such as a flipped area term or sign?"
+            f" Your map is mirrored: the mirror image of the expected one (reflected{scaled} "
+            "across a line or plane): an orientation mistake, such as a flipped area term or sign?"
         )
     if np.allclose(Q, np.eye(g.shape[1]), atol=1e-6):
         return ""

@@ -69,3 +69,93 @@ def test_drift_and_leaks_are_detected(tmp_path):
     assert any("differs" in d for d in diffs) and any("stray.txt" in d for d in diffs)
     found = _scan_for_secrets(copy, secrets)
     assert any("hidden test" in f for f in found), found
+
+
+# ---------------------------------------------------------------------------------------------
+# validate means what grading means: one declaration of the off-limits functions, both sides
+# ---------------------------------------------------------------------------------------------
+
+
+def test_off_limits_problems_catch_a_declaration_out_of_step(tmp_path):
+    from ddglib.course.check import off_limits_problems
+
+    a = "06_gauss_bonnet"
+    src = tmp_path / a
+    shutil.copytree(COURSE.source / a, src)
+    assert off_limits_problems(src, a) == []
+    path = next(src.glob("*.ipynb"))
+    nb = nbs.read(path)
+    setup = next(c for c in nb.cells if "G.off_limits(" in c.source)
+    setup.source = setup.source.replace('"genus", ', "").replace(
+        '"gauss_bonnet_residual"', '"gauss_bonnet_residual", "no_such_function"'
+    )
+    setup.metadata["nbgrader"]["locked"] = False
+    nbs.write(nb, path)
+    problems = " | ".join(off_limits_problems(src, a))
+    assert "the regrade blocks ddglib.genus, but the notebook does not declare it" in problems
+    assert (
+        "ddglib.no_such_function is declared off limits, but ddglib has no such function"
+        in problems
+    )
+    assert "is not locked" in problems
+    setup.source = "import numpy as np"
+    nbs.write(nb, path)
+    assert "no locked cell declares the off-limits functions" in " ".join(
+        off_limits_problems(src, a)
+    )
+
+
+def test_validate_refuses_what_the_regrade_refuses_with_the_same_message(tmp_path, capfd):
+    """A genus built on ddglib.boundary_loops: validate and the integrity regrade say the same."""
+    from ddglib.course import regrade as rg
+    from ddglib.course import sandbox as sb
+    from ddglib.course.cli import main
+
+    a, name = "06_gauss_bonnet", "gauss_bonnet"
+    source = nbs.read(COURSE.source / a / f"{name}.ipynb")
+    released = nbs.read(COURSE.release / a / f"{name}.ipynb")
+    mistake = next(
+        m
+        for m in nbs.load_mistakes(COURSE.mistakes_dir / f"{a}.toml")
+        if m.name == "genus-uses-library-loops"
+    )
+    nb = nbs.apply_mistake(nbs.filled_submission(released, source), mistake)
+    unanswered = next(
+        c for c in nb.cells if nbs.nbgrader_meta(c).get("grade_id") == "written_boundary"
+    )
+    unanswered.source = next(
+        c.source
+        for c in released.cells
+        if nbs.nbgrader_meta(c).get("grade_id") == "written_boundary"
+    )
+    path = tmp_path / "student" / f"{name}.ipynb"
+    nbs.write(nb, path)
+
+    capfd.readouterr()
+    assert main(["validate", str(path)]) == 1
+    out, err = capfd.readouterr()
+    assert "not ready to hand in: 1 test cell(s) fail, 1 written answer(s) not answered yet" in out
+    assert "test failed: test_genus (2 points)" in out
+    assert "no answer yet: written_boundary (2 points, graded by hand)" in out
+    assert "<span" not in out and "IPKernelApp" not in out + err  # plain text, no kernel noise
+
+    from ddglib.course.nbgrader_glue import validate_notebook
+
+    failed = [p for p in validate_notebook(path) if p.kind == "test failed"]
+    assert [p.cell for p in failed] == ["test_genus"]
+    plan = rg.load_plan(COURSE.source / a, a)
+    files = rg.prepare_worker_files(plan, tmp_path / "files")
+    result = rg.regrade(
+        plan,
+        files,
+        {name: path},
+        tmp_path / "regrade",
+        use_bwrap=sb.availability().sandboxed,
+        exclude=[ROOT],
+    )
+    lost = {c.grade_id: c.message for c in result.cells if c.status != "pass"}
+    assert list(lost) == ["test_genus"]
+    assert " ".join(failed[0].message.split()) == "GradingError: " + lost["test_genus"]
+    assert (
+        "calls ddglib.boundary_loops" in lost["test_genus"] and "off limits" in lost["test_genus"]
+    )

@@ -345,3 +345,278 @@ def test_jitter_is_bounded_and_reproducible():
     W = G.jitter(V, 0.01, seed=3)
     assert np.abs(W - V).max() <= 0.01 * diag + 1e-15
     np.testing.assert_array_equal(W, G.jitter(V, 0.01, seed=3))
+
+
+# ---------------------------------------------------------------------------------------------
+# off limits: every function of the exercise trapped in every call, as in the regrade
+# ---------------------------------------------------------------------------------------------
+
+
+@pytest.fixture
+def off_limits(monkeypatch):
+    """Declare functions off limits for one test (the module keeps the declaration otherwise)."""
+    monkeypatch.setattr(G, "_OFF_LIMITS", ())
+
+    def declare(*names):
+        G.off_limits(*names, quiet=True)
+
+    return declare
+
+
+def test_off_limits_traps_the_other_functions_of_the_exercise(monkeypatch, off_limits):
+    def face_areas_via_normals(V, F):  # honest, but built on the library's face_normals
+        n = ddglib.face_normals(V, F)
+        return _student_face_areas(V, F) + 0 * n[:, 0]
+
+    monkeypatch.setitem(globals(), "face_areas", face_areas_via_normals)
+    G.compare("face_areas", V_TET, F_TET)  # only face_areas itself is trapped without a declaration
+    off_limits("face_areas", "face_normals")
+    with pytest.raises(G.GradingError) as e:
+        G.compare("face_areas", V_TET, F_TET, mesh="a tetrahedron")
+    m = _msg(e)
+    assert m.startswith("face_areas on a tetrahedron calls ddglib.face_normals")
+    assert "off limits in this exercise" in m and "call your own face_normals instead" in m
+    assert m == G._reference_message("face_areas", "ddglib.face_normals", " on a tetrahedron")
+    assert ddglib.face_normals(V_TET, F_TET).shape == (4, 3)  # the traps are gone afterwards
+
+
+def test_off_limits_adds_libigl_equivalents_and_says_what_it_declares(capsys, monkeypatch):
+    monkeypatch.setattr(G, "_OFF_LIMITS", ())
+    G.off_limits("boundary_loops", "genus", "ddglib.curves._vertex_tangents")
+    assert set(G._OFF_LIMITS) == {
+        "ddglib.boundary_loops",
+        "ddglib.genus",
+        "ddglib.curves._vertex_tangents",
+        "igl.boundary_loop",
+        "igl.boundary_loop_all",
+    }
+    out = " ".join(capsys.readouterr().out.split())
+    assert (
+        "Off limits in this exercise, in all of your code: ddglib.boundary_loops, ddglib.genus"
+        in out
+    )
+    assert "the private helpers ddglib.curves._vertex_tangents" in out
+    assert "libigl's igl.boundary_loop, igl.boundary_loop_all" in out
+    with pytest.raises(ValueError, match="function names as strings"):
+        G.off_limits(ddglib.genus)
+
+
+def test_declared_off_limits_reads_the_declaration_the_regrade_uses():
+    source = (
+        "import numpy as np\nfrom ddglib import grading as G\n%matplotlib inline\n"
+        'G.off_limits("cotan_laplacian", "ddglib.curves._flow_velocity")\n'
+        'G.forbid("ddglib.mass_matrix")\n'
+    )
+    assert G.declared_off_limits(source) == [
+        "ddglib.cotan_laplacian",
+        "ddglib.curves._flow_velocity",
+        "ddglib.mass_matrix",
+        "igl.cotmatrix",
+        "igl.massmatrix",
+    ]
+    assert G.declared_off_limits("def broken(:") == []
+    assert G.declared_off_limits("x = 1") == []
+
+
+def test_the_regrade_blocks_what_the_notebook_declares(tmp_path):
+    import nbformat
+
+    from ddglib.course.regrade import load_plan
+
+    nb = nbformat.v4.new_notebook()
+    setup = nbformat.v4.new_code_cell(
+        'from ddglib import grading as G\nG.off_limits("corner_angles")'
+    )
+    setup.metadata["nbgrader"] = {
+        "grade": False,
+        "solution": False,
+        "locked": True,
+        "grade_id": "s",
+    }
+    nb.cells = [setup]
+    nbformat.write(nb, str(tmp_path / "x.ipynb"))
+    plan = load_plan(tmp_path, "x")
+    assert "ddglib.corner_angles" in plan.blocked and "igl.internal_angles" in plan.blocked
+
+
+# ---------------------------------------------------------------------------------------------
+# diagnoses: the simple mistake behind a wrong result, named
+# ---------------------------------------------------------------------------------------------
+
+E = np.random.default_rng(1).normal(size=(9, 2))
+E1 = np.array([0.3, -1.2, 2.5, 0.8, 1.9, -0.4])
+
+
+def _why(got, expected, **kwargs) -> str:
+    with pytest.raises(G.GradingError) as e:
+        G.check_array(got, expected, what="f", **kwargs)
+    return _msg(e)
+
+
+@pytest.mark.parametrize(
+    "got, words",
+    [
+        (E1 * 2 / np.pi**2, "0.202642 = 2/π² times the expected one (a missing factor π²/2?)"),
+        (E1 * np.pi / 2, "1.5708 = π/2 times the expected one (an extra factor π/2?)"),
+        (E1 * 3, "Every value is 3 times the expected one (an extra factor 3?)"),
+        (E1 * 0.37, "Every value is 0.37 times the expected one (a missing or extra factor?)"),
+        (E1 + np.pi, "off by the same amount, 3.14159 = π (an angle off by π: a boundary term?)"),
+        (E1 - 2 * np.pi, "-6.28319 = -2π (an angle off by a multiple of π: a boundary term?)"),
+        (E1 + 0.25, "Every value is off by the same amount, 0.25 = 1/4."),
+        (
+            np.roll(E1, 1),
+            "shifted by 1 position: your vertex i holds the expected value of vertex i - 1",
+        ),
+        (
+            np.roll(E1, -2),
+            "shifted by 2 positions: your vertex i holds the expected value of vertex i + 2",
+        ),
+        (E1[::-1], "Your vertices are the expected ones in reverse order."),
+        (E1[[2, 0, 5, 1, 4, 3]], "hold the expected values in another order (a permutation"),
+    ],
+)
+def test_check_array_names_the_mistake_1d(got, words):
+    assert words in _why(got, E1, item="vertex")
+
+
+def test_check_array_names_the_mistake_of_a_map():
+    assert "Columns 0 and 1 are swapped" in _why(E[:, ::-1], E)
+    assert "Your map is mirrored: the mirror image of the expected one" in _why(E * [1, -1] + 3, E)
+    rotated = E @ np.array([[0.0, 1.0], [-1.0, 0.0]])  # a quarter turn
+    assert "rotated by 90 degrees" in _why(rotated, E)
+    assert "Every row is off by the same vector (0.5, -1) (a translation" in _why(E + [0.5, -1], E)
+    M = np.arange(9.0).reshape(3, 3) ** 1.5
+    assert "transpose of the expected array" in _why(M.T, M)
+
+
+def test_check_array_names_nothing_without_a_simple_explanation():
+    got = E1 + np.random.default_rng(5).normal(size=E1.size) * 0.1
+    m = _why(got, E1, item="vertex")
+    assert m.endswith("* |expected|.")
+    # two equal errors are no evidence of an offset (unless the offset is a telling constant)
+    two = E1.copy()
+    two[[1, 4]] += 0.123
+    assert _why(two, E1).endswith("* |expected|.")
+    two[[1, 4]] += np.pi - 0.123
+    assert "The 2 wrong entries are all off by the same amount, 3.14159 = π" in _why(two, E1)
+
+
+def test_check_sparse_and_check_scalar_name_constants():
+    L = sp.csr_matrix(np.array([[-2.0, 1.0], [1.0, -2.0]]))
+    with pytest.raises(
+        G.GradingError, match=r"0.5 = 1/2 times the expected one \(a missing factor 2"
+    ):
+        G.check_sparse(L / 2, L, what="L")
+    A = sp.csr_matrix(np.array([[1.0, 2.0], [3.0, 4.0]]))
+    with pytest.raises(G.GradingError, match="transpose of the expected matrix"):
+        G.check_sparse(A.T, A, what="A")
+    with pytest.raises(
+        G.GradingError, match=r"That is 0.785398 = π/4 times .* \(a missing factor 4/π\?\)"
+    ):
+        G.check_scalar(np.pi, 4.0, what="area")
+    with pytest.raises(G.GradingError, match=r"That is the expected value \+ π\."):
+        G.check_scalar(1.0 + np.pi, 1.0, what="defect")
+
+
+def test_check_array_gives_the_input_of_the_worst_entry():
+    P = np.array([[0.0, 0.0, 0.0], [1.0, 2.0, 3.0]])
+    m = _why(np.array([1.0, 5.0]), np.array([1.0, 2.0]), item="point", at=("the point", P))
+    assert "at point 1 (the point (1, 2, 3))" in m
+    m = _why(np.array([1.0, 5.0]), np.array([1.0, 2.0]), at=("t =", np.array([0.5, 0.75])))
+    assert "at entry 1 (t = 0.75)" in m
+    V, F = V_TET, F_TET
+    m = _why(np.zeros(4) + [0, 0, 1, 0], np.zeros(4), item="vertex", geometry=(V, F))
+    assert "at vertex 2 (the vertex at (0, 1, 0))" in m
+    m = _why(np.array([0.0, 2.0]), np.zeros(2), item="face", geometry=(V, F[:2]))
+    assert "at face 1 (the face with corners (0, 0, 0), (1, 0, 0), (0, 0, 1))" in m
+
+
+# ---------------------------------------------------------------------------------------------
+# NaN never passes where a number is expected
+# ---------------------------------------------------------------------------------------------
+
+
+def test_nan_never_passes_where_a_number_is_expected():
+    expected = np.array([1.0, np.inf, 3.0])
+    with pytest.raises(G.GradingError, match="NaN or infinite where they should not be"):
+        G.check_array(np.full(3, np.nan), expected, what="f")
+    with pytest.raises(G.GradingError, match="expected inf, got -inf"):
+        G.check_array(np.array([1.0, -np.inf, 3.0]), expected, what="f")
+    with pytest.raises(G.GradingError, match="finite where they should be NaN or infinite"):
+        G.check_array(np.array([1.0, 1e300, 3.0]), expected, what="f")
+    G.check_array(np.array([1.0, np.inf, 3.0]), expected, what="f")  # the same infinity passes
+    G.check_array(
+        np.array([np.nan, 2.0]), np.array([np.nan, 2.0]), what="f"
+    )  # NaN where NaN is due
+    with pytest.raises(G.GradingError, match="expected 3, got 4"):
+        G.check_array(
+            np.array([1.0, np.inf, 4.0]), expected, what="f"
+        )  # the finite part still counts
+    with pytest.raises(G.GradingError, match="got nan"):
+        G.check_scalar(np.nan, 1.0, what="f")
+
+
+# ---------------------------------------------------------------------------------------------
+# several outputs: every wrong one reported, swaps named; a sign inherited from upstream
+# ---------------------------------------------------------------------------------------------
+
+
+def test_check_fields_reports_every_wrong_output_and_names_a_swap():
+    from collections import namedtuple
+
+    Q = namedtuple("Q", ["k1", "k2", "area"])
+    want = {"k1": np.array([-1.0, 0.5]), "k2": np.array([2.0, 1.5]), "area": np.array([1.0, 2.0])}
+    G.check_fields(Q(*want.values()), want, what="q")
+    with pytest.raises(G.GradingError) as e:
+        G.check_fields(Q(want["k2"], want["k1"], want["area"]), want, what="q", mesh="m")
+    assert _msg(e) == (
+        "q on m: your k1 and k2 are swapped: your k1 is the expected k2, and your k2 the expected "
+        "k1 (k1 is the smaller one)."
+    )
+    with pytest.raises(G.GradingError) as e:
+        G.check_fields(Q(want["k1"], 2 * want["k2"], 0 * want["area"]), want, what="q", mesh="m")
+    m = _msg(e)
+    assert m.startswith("q on m: 2 of 3 outputs are wrong:\n  - q (k2) on m: wrong values.")
+    assert "\n  - q (area) on m: wrong values." in m
+    with pytest.raises(G.GradingError, match=r"expected a tuple of 2 values \(d, q\), got float"):
+        G.check_fields(1.0, {"d": 1.0}, fields=("d", "q"), what="f")
+    G.check_fields((3.0, np.zeros(2)), {"d": 3.0}, fields=("d", "q"), what="f")
+    with pytest.raises(G.GradingError, match="has no 'kappa'"):
+        G.check_fields(Q(*want.values()), {"kappa": 1.0}, what="q")
+
+
+def test_compare_names_swapped_outputs(monkeypatch):
+    V, F = ddglib.torus(2.0, 0.7, 12, 8)  # no umbilics: k1 < k2 everywhere
+    reference = ddglib.principal_curvatures(V, F)
+
+    def swapped(V, F, method="formula"):
+        return ddglib.PrincipalCurvatures(reference.k2, reference.k1, None, None)
+
+    monkeypatch.setitem(globals(), "principal_curvatures", swapped)
+    with pytest.raises(G.GradingError, match="your k1 and k2 are swapped"):
+        G.compare("principal_curvatures", V, F)
+
+
+def test_inherited_sign(monkeypatch):
+    S = ddglib.sphere_surface(2.0)
+
+    def second_form(surface, u, v, sign=-1.0):  # the student's: L = sign x_uu . n, ...
+        p = surface.partials(u, v)
+        n = np.cross(p["x_u"], p["x_v"])
+        n = n / np.linalg.norm(n)
+        return tuple(sign * np.dot(p[k], n) for k in ("x_uu", "x_uv", "x_vv"))
+
+    flipped = functools.partial(second_form, sign=1.0)
+    monkeypatch.setitem(globals(), "second_fundamental_form", flipped)
+    assert G.inherited_sign("second_fundamental_form", S, 0.3, 1.0) == "global"
+    G.check_scalar(-0.5, 0.5, what="kappa_n", sign="global")
+    with pytest.raises(G.GradingError, match=r"expected 0.5, got -0.6 \(compared up to sign\)"):
+        G.check_scalar(-0.6, 0.5, what="kappa_n", sign="global")
+    monkeypatch.setitem(globals(), "second_fundamental_form", second_form)
+    assert G.inherited_sign("second_fundamental_form", S, 0.3, 1.0) is None
+
+    def broken(s, u, v):
+        raise NotImplementedError
+
+    monkeypatch.setitem(globals(), "second_fundamental_form", broken)
+    assert G.inherited_sign("second_fundamental_form", S, 0.3, 1.0) is None

@@ -2,6 +2,7 @@
 
 import builtins
 import io
+import re
 
 import numpy as np
 import pytest
@@ -44,6 +45,12 @@ def _message(fn) -> str:
     return str(info.value)
 
 
+def _without_location(message: str) -> str:
+    """The verdict without the position of the worst vertex or face, which geometry= adds."""
+    message = re.sub(r" \(the vertex at \([^)]*\)\)", "", message)
+    return re.sub(r" \(the face with corners (\([^)]*\)(, )?)+\)", "", message)
+
+
 def _wrong_normals(V):
     N = V / np.linalg.norm(V, axis=1, keepdims=True)
     W = N.copy()
@@ -73,7 +80,8 @@ def test_wrong_result_shows_an_image_and_the_same_message(sphere, shown):
             got, expected, what="vertex_normals", mesh="a sphere", geometry=(V, F)
         )
     )
-    assert with_image == plain
+    assert _without_location(with_image) == plain
+    assert "(the vertex at (" in with_image  # where the worst vertex is
     assert len(shown) == 1
     img = _pixels(shown[0])
     assert img.ndim == 3 and img.shape[0] > 100 and img.shape[1] > 100
@@ -131,7 +139,7 @@ def test_render_failure_keeps_the_verdict(sphere, shown, monkeypatch):
 
     monkeypatch.setattr(builtins, "__import__", no_pyvista)
     msg = _message(lambda: G.check_array(got, expected, what="vertex_normals", geometry=(V, F)))
-    assert msg == plain
+    assert _without_location(msg) == plain
     assert not shown
 
 
@@ -144,10 +152,8 @@ def test_display_failure_keeps_the_verdict(sphere, monkeypatch):
         raise RuntimeError("no display")
 
     monkeypatch.setattr(GF, "_display_png", broken)
-    assert (
-        _message(lambda: G.check_array(got, expected, what="vertex_normals", geometry=(V, F)))
-        == plain
-    )
+    msg = _message(lambda: G.check_array(got, expected, what="vertex_normals", geometry=(V, F)))
+    assert _without_location(msg) == plain
     assert GF.show_error_figure(V, F, got, expected, title="x") is False
 
 
@@ -178,3 +184,53 @@ def test_compare_forwards_geometry(sphere, shown):
         )
     assert "wrong values" in str(info.value)
     assert len(shown) == 1
+
+
+# ---------------------------------------------------------------------------------------------
+# "see your result": the student's result next to the expected one
+# ---------------------------------------------------------------------------------------------
+
+
+def test_compare_on_mesh_draws_three_linked_views(sphere, capsys):
+    V, F = sphere
+    expected = V[:, 2].copy()  # changes sign: a diverging scale centred at 0
+    got = expected * 0.8
+    pl = GF.compare_on_mesh(
+        V, F, got, expected, title="z on a sphere", scalar_bar_title="z", show=False
+    )
+    try:
+        assert pl.shape == (1, 3)
+        img = pl.screenshot(return_img=True)
+        assert img.shape[1] > 3 * img.shape[0] // 2 and float(img[..., :3].std()) > 5
+    finally:
+        pl.close()
+    assert "z on a sphere" in capsys.readouterr().out
+
+
+def test_compare_on_mesh_says_why_it_cannot_draw(sphere, capsys):
+    V, F = sphere
+    assert GF.compare_on_mesh(V, F, np.zeros(3), np.zeros(len(V)), title="H", show=False) is None
+    assert "your result has shape (3,), the expected one" in capsys.readouterr().out
+    assert GF.compare_on_mesh(V, F, "no", np.zeros(len(V)), title="H", show=False) is None
+    assert "not an array of numbers" in capsys.readouterr().out
+    got = np.zeros(len(V))
+    got[0] = np.nan
+    pl = GF.compare_on_mesh(V, F, got, np.zeros(len(V)), title="H", show=False)
+    pl.close()
+    assert "1 of your values are NaN or infinite" in capsys.readouterr().out
+
+
+def test_compare_maps_marks_flipped_and_mirrored_maps():
+    from ddglib.parametrization import harmonic_fold_example, harmonic_map, tutte_embedding
+
+    V, F = harmonic_fold_example()
+    fig = GF.compare_maps(
+        F, tutte_embedding(V, F) * [1, -1], harmonic_map(V, F), title="maps", show=False
+    )
+    titles = [ax.get_title() for ax in fig.axes]
+    assert titles[0] == "yours: 0 flipped, mirrored (clockwise)"
+    assert titles[1] == "expected (ddglib): 1 flipped"
+    assert "largest distance between yours and expected" in fig._suptitle.get_text()
+    assert (
+        GF.compare_maps(F, np.zeros((2, 2)), harmonic_map(V, F), title="maps", show=False) is None
+    )

@@ -3,7 +3,10 @@
 For each assignment:
 
 ``structure``
-    the solution notebooks are well formed (:func:`ddglib.course.notebooks.lint_solution`).
+    the solution notebooks are well formed (:func:`ddglib.course.notebooks.lint_solution`), and
+    each declares, in a locked cell, every function the integrity regrade blocks
+    (``G.off_limits(...)``, :func:`off_limits_problems`), so that the visible tests and
+    ``ddg-course validate`` refuse the same calls as grading.
 ``release``
     ``exercises/<assignment>`` is exactly what ``ddg-course release`` generates (no drift).
 ``no-leak``
@@ -38,7 +41,7 @@ from . import notebooks as nbs
 from .layout import STUDENT_ID, Course
 from .release import prepare_template, release_differences
 
-__all__ = ["CheckResult", "check_assignment", "run_checks"]
+__all__ = ["CheckResult", "check_assignment", "run_checks", "off_limits_problems"]
 
 
 @dataclass
@@ -78,6 +81,53 @@ def _missing_error_images(autograded: Path, feedback: Path, grade_ids: list[str]
             problems.append(f"{gid} failed without an image of the error on the mesh")
         elif not any(png[:200] in pages for png in pngs):
             problems.append(f"the feedback page does not show {gid}'s error image")
+    return problems
+
+
+def off_limits_problems(source_dir: Path, assignment: str) -> list[str]:
+    """What keeps the notebook's off-limits functions from being the regrade's, as sentences.
+
+    The notebook side traps what a locked cell declares with ``G.off_limits(...)`` (and test
+    cells with ``G.forbid(...)``); the regrade blocks that, plus every ddglib function the
+    solution cells define and ``regrade.toml``'s ``block``. The two must be the same set, and
+    every declared ddglib name must exist, or an honest student would pass the visible tests and
+    fail at grading (or the reverse).
+    """
+    from ddglib import grading
+
+    from .regrade import load_plan
+
+    plan = load_plan(Path(source_dir), assignment)
+    problems = []
+    declared: set[str] = set()
+    for path in sorted(Path(source_dir).glob("*.ipynb")):
+        found = False
+        for cell in nbs.read(path).cells:
+            meta = nbs.nbgrader_meta(cell)
+            if cell.cell_type != "code" or meta.get("solution"):
+                continue
+            names = grading.declared_off_limits(nbs._source(cell))
+            declared |= set(names)
+            if names and not meta.get("grade") and "off_limits" in nbs._source(cell):
+                found = True
+                if not meta.get("locked"):
+                    problems.append(
+                        f"{path.name}: the cell that declares the off-limits functions is not "
+                        "locked (nbgrader would not restore it if a student edited it)"
+                    )
+        if not found:
+            problems.append(
+                f"{path.name}: no locked cell declares the off-limits functions with "
+                "G.off_limits(...)"
+            )
+    for name in sorted(set(plan.blocked) - declared):
+        problems.append(
+            f"the regrade blocks {name}, but the notebook does not declare it off limits: the "
+            "visible tests would let a call of it through that grading refuses"
+        )
+    for name in sorted(declared):
+        if name.startswith("ddglib.") and grading._resolve(name) is None:
+            problems.append(f"{name} is declared off limits, but ddglib has no such function")
     return problems
 
 
@@ -128,6 +178,9 @@ def check_assignment(course: Course, assignment: str, workdir: Path) -> list[Che
     problems = []
     for name, nb in sources.items():
         problems += nbs.lint_solution(nb, f"{assignment}/{name}.ipynb")
+    problems += [
+        f"{assignment}: {p}" for p in off_limits_problems(course.source / assignment, assignment)
+    ]
     add("structure", problems, start)
 
     # release drift and leaks ---------------------------------------------------------------
