@@ -285,6 +285,7 @@ def compare_on_mesh(
         g = np.where(bad, 0.0, g)
     err = np.abs(g - e)
     worst = float(np.nanmax(err)) if np.isfinite(err).any() else 0.0
+    same = worst <= 1e-9 * max(1.0, float(np.abs(e).max(initial=0.0)))  # equal up to rounding
     common = {
         "clim": (low, high if high > low else low + 1.0),
         "cmap": "RdBu_r" if signed else None,
@@ -295,9 +296,11 @@ def compare_on_mesh(
         {"scalars": e, "title": f"expected {name} (ddglib)", "scalar_bar_title": name, **common},
         {
             "scalars": np.where(np.isfinite(err), err, worst),
-            "title": f"difference, at most {worst:.2g}",
+            "title": "no difference (up to rounding)"
+            if same
+            else f"difference, at most {worst:.2g}",
             "scalar_bar_title": "difference",
-            "clim": (0.0, worst if worst > 0 else 1.0),
+            "clim": (0.0, 1.0 if same else worst),
             "cmap": "magma_r",
             "scalar_bar_args": {**viz._scalar_bar_args("difference"), "fmt": "%.2g"},
         },
@@ -339,9 +342,16 @@ def compare_maps(F, got, expected, *, title: str, show: bool = True):
         area = viz._signed_uv_areas(uv, np.asarray(F, dtype=np.int64))
         flipped = (1.0 if area.sum() >= 0 else -1.0) * area <= 0
         mirrored = ", mirrored (clockwise)" if area.sum() < 0 else ""
+        red = " (red)" if flipped.any() else ""
         viz.plot_uv(
-            uv, F, ax=ax, flipped=flipped, title=f"{who}: {int(flipped.sum())} flipped{mirrored}"
+            uv,
+            F,
+            ax=ax,
+            flipped=flipped,
+            title=f"{who}: {int(flipped.sum())} flipped{red}{mirrored}",
         )
+        if ax.get_legend() is not None:  # the title says it; a legend box would hide the map
+            ax.get_legend().remove()
     worst = float(np.nanmax(np.linalg.norm(g - e, axis=1))) if len(e) else 0.0
     fig.suptitle(f"{title} (largest distance between yours and expected: {worst:.2g})")
     if show:

@@ -229,7 +229,8 @@ def test_compare_maps_marks_flipped_and_mirrored_maps():
     )
     titles = [ax.get_title() for ax in fig.axes]
     assert titles[0] == "yours: 0 flipped, mirrored (clockwise)"
-    assert titles[1] == "expected (ddglib): 1 flipped"
+    assert titles[1] == "expected (ddglib): 1 flipped (red)"
+    assert all(ax.get_legend() is None for ax in fig.axes)
     assert "largest distance between yours and expected" in fig._suptitle.get_text()
     assert (
         GF.compare_maps(F, np.zeros((2, 2)), harmonic_map(V, F), title="maps", show=False) is None
