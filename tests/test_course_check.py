@@ -159,3 +159,51 @@ def test_validate_refuses_what_the_regrade_refuses_with_the_same_message(tmp_pat
     assert (
         "calls ddglib.boundary_loops" in lost["test_genus"] and "off limits" in lost["test_genus"]
     )
+
+
+def _mistakes_that_say():
+    import tomllib
+
+    for a in ASSIGNMENTS:
+        data = tomllib.loads((COURSE.mistakes_dir / f"{a}.toml").read_text(encoding="utf-8"))
+        for m in data.get("mistake", []):
+            for cell, words in m.get("says", {}).items():
+                yield pytest.param(a, m["name"], cell, words, id=f"{a}-{m['name']}")
+
+
+@pytest.mark.parametrize("assignment, mistake, cell, words", list(_mistakes_that_say()))
+def test_typical_mistakes_are_named(assignment, mistake, cell, words, capsys, monkeypatch):
+    """The message a typical wrong submission gets (hidden tests included) names its mistake."""
+    from ddglib import grading
+
+    monkeypatch.setattr(grading, "_OFF_LIMITS", ())  # the notebook's declaration ends with the test
+
+    path = COURSE.source_notebooks(assignment)[0]
+    source = nbs.read(path)
+    m = next(
+        x
+        for x in nbs.load_mistakes(COURSE.mistakes_dir / f"{assignment}.toml")
+        if x.name == mistake
+    )
+    for c in source.cells:
+        if c.cell_type == "code" and nbs.nbgrader_meta(c).get("solution"):
+            c.source = nbs.strip_solution_markers(c.source)
+    nb = nbs.apply_mistake(source, m)
+    ns = {"__name__": "__main__"}
+    grading._HUNG.clear()
+    message = None
+    for c in nb.cells:
+        meta = nbs.nbgrader_meta(c)
+        if (
+            c.cell_type != "code"
+            or not meta
+            or (meta.get("grade") and meta.get("grade_id") != cell)
+        ):
+            continue  # the setup, the solution cells, and the one test cell under study
+        try:
+            exec(compile(c.source, f"<{meta['grade_id']}>", "exec"), ns)
+        except grading.GradingError as err:
+            message = str(err)
+    capsys.readouterr()
+    assert message is not None, f"{mistake}: {cell} did not fail"
+    assert words in message, f"{mistake}: {cell} says {message!r}"
