@@ -182,7 +182,7 @@ def test_feedback_html_shows_hidden_tests_unless_removed(solution, tmp_path):
 
     nb = copy.deepcopy(solution)
     for cell in nb.cells:  # a failure traceback that quotes the hidden line that raised
-        if nbs.nbgrader_meta(cell).get("grade_id") == "test_flow_invariants":
+        if nbs.nbgrader_meta(cell).get("grade_id") == "test_flow_length":
             cell.outputs = [
                 nbformat.v4.new_output(
                     "error",

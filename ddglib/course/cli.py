@@ -213,9 +213,9 @@ def _validate(course, args) -> int:
         summary += [f"{answers} written answer(s) not answered yet"] if answers else []
         print(f"{path}: not ready to hand in: {', '.join(summary) or 'see below'}")
         for p in problems:
-            pts = "" if p.points is None else f" ({p.points:g} point{'s' * (p.points != 1)})"
-            hand = ", graded by hand" if p.kind == "no answer yet" else ""
-            print(f"  {p.kind}: {p.cell}{pts[:-1] + hand + ')' if pts else ''}")
+            detail = [] if p.points is None else [f"{p.points:g} point{'s' * (p.points != 1)}"]
+            detail += ["graded by hand"] if p.kind == "no answer yet" else []
+            print(f"  {p.kind}: {p.cell}" + (f" ({', '.join(detail)})" if detail else ""))
             for line in p.message.split("\n") if p.message else []:
                 for chunk in textwrap.wrap(line, width=96) or [""]:
                     print(f"      {chunk}")
