@@ -23,7 +23,7 @@ import sys
 
 import numpy as np
 
-MAX_FRAME_BYTES = 512 * 1024**2
+MAX_FRAME_BYTES = 256 * 1024**2
 MAX_META_BYTES = 16 * 1024**2
 MAX_ITEMS = 100_000
 MAX_DEPTH = 24
@@ -214,9 +214,12 @@ class _Decoder:
             return bool(node["v"]) if isinstance(node.get("v"), bool) else _bad("bool")
         if t == "int":
             v = node.get("v")
-            if not isinstance(v, str) or len(v) > 4000:
+            if not isinstance(v, str) or not 0 < len(v) <= 4000:
                 raise FrameError("malformed int")
-            return int(v)
+            try:
+                return int(v, 10)
+            except ValueError:
+                raise FrameError("malformed int") from None
         if t == "float":
             return _float(node.get("v"))
         if t == "complex":
@@ -258,7 +261,10 @@ class _Decoder:
         if t == "recipe" and self.allow_recipes:
             args = [self.dec(a, depth + 1) for a in node.get("args", [])]
             kwargs = {str(k): self.dec(v, depth + 1) for k, v in node.get("kwargs", [])}
-            return self.build_recipe(str(node.get("fn")), args, kwargs)
+            try:
+                return self.build_recipe(str(node.get("fn")), args, kwargs)
+            except Exception as err:
+                raise _RecipeFailed(err) from None
         if t == "dict" and self.allow_recipes:
             return {str(k): self.dec(v, depth + 1) for k, v in node.get("items", [])}
         raise FrameError(f"a value of kind {t!r} is not allowed here")
@@ -314,8 +320,8 @@ def _namedtuple(name, fields, vals):
         and len(set(fields)) == len(fields)
     ):
         return tuple(vals)
-    name = name if isinstance(name, str) and name.isidentifier() else "Result"
-    return collections.namedtuple(name, fields)(*vals)
+    ok = isinstance(name, str) and name.isidentifier() and not keyword.iskeyword(name)
+    return collections.namedtuple(name if ok else "Result", fields)(*vals)
 
 
 def _dataclass(name, fields, values):
@@ -323,57 +329,129 @@ def _dataclass(name, fields, values):
     import dataclasses
     import keyword
 
-    if not all(f.isidentifier() and not keyword.iskeyword(f) for f in fields) or len(
-        set(fields)
-    ) != len(fields):
+    if not all(
+        isinstance(f, str) and f.isidentifier() and not keyword.iskeyword(f) and f[0] != "_"
+        for f in fields
+    ) or len(set(fields)) != len(fields):
         raise FrameError("malformed dataclass")
-    name = name if isinstance(name, str) and name.isidentifier() else "Result"
-    cls = dataclasses.make_dataclass(name, fields, eq=False, repr=True)
+    ok = isinstance(name, str) and name.isidentifier() and not keyword.iskeyword(name)
+    cls = dataclasses.make_dataclass(name if ok else "Result", fields, eq=False, repr=True)
     return cls(*values)
 
 
+def _read_arrays(payload: bytes) -> dict[str, np.ndarray]:
+    """The arrays of an ``.npz`` payload, read without trusting anything it declares.
+
+    Only stored (uncompressed) members, as ``numpy.savez`` writes them, whose declared sizes fit
+    in the payload, each a ``.npy`` array of numbers whose header's shape fits in its member:
+    a zip bomb, a header that promises a terabyte, or a pickled object is refused before any
+    memory is allocated for it.
+    """
+    import zipfile
+
+    from numpy.lib import format as npy
+
+    arrays: dict[str, np.ndarray] = {}
+    with zipfile.ZipFile(io.BytesIO(payload)) as zf:
+        members = zf.infolist()
+        if len(members) > MAX_ITEMS:
+            raise FrameError("too many arrays")
+        if sum(m.file_size for m in members) > len(payload):
+            raise FrameError("arrays larger than the frame")
+        for m in members:
+            if m.compress_type != zipfile.ZIP_STORED or not m.filename.endswith(".npy"):
+                raise FrameError("an archive member that is not a stored .npy array")
+            key = m.filename[: -len(".npy")]
+            if key in arrays or not key.isidentifier():
+                raise FrameError("a malformed array name")
+            with zf.open(m) as fh:
+                version = npy.read_magic(fh)
+                if version == (1, 0):
+                    shape, fortran, dtype = npy.read_array_header_1_0(fh)
+                elif version in ((2, 0), (3, 0)):
+                    shape, fortran, dtype = npy.read_array_header_2_0(fh)
+                else:
+                    raise FrameError("an array of an unknown format version")
+                if dtype.hasobject or dtype.kind not in _NUMERIC_KINDS or dtype.fields:
+                    raise FrameError("an array that does not hold numbers")
+                if len(shape) > 32 or any(type(n) is not int or n < 0 for n in shape):
+                    raise FrameError("an array of a malformed shape")
+                if int(np.prod(shape, dtype=object)) * dtype.itemsize > m.file_size:
+                    raise FrameError("an array larger than its data")
+            with zf.open(m) as fh:
+                arrays[key] = npy.read_array(fh, allow_pickle=False)
+    return arrays
+
+
 def decode_payload(payload: bytes, *, allow_recipes=False, build_recipe=None) -> dict:
-    """The meta dict of a frame's payload, with meta["value"] decoded (if present)."""
-    if len(payload) > MAX_FRAME_BYTES:
+    """The meta dict of a frame's payload, with meta["value"] decoded (if present).
+
+    Whatever the payload holds, the only exception this raises for it is :class:`FrameError`
+    (a recipe's own failure, on the worker's side only, is the exception ``build_recipe``
+    raised).
+    """
+    if not isinstance(payload, (bytes, bytearray)) or len(payload) > MAX_FRAME_BYTES:
         raise FrameError("frame too large")
     try:
-        with np.load(io.BytesIO(payload), allow_pickle=False) as npz:
-            arrays = {k: npz[k] for k in npz.files}
+        arrays = _read_arrays(bytes(payload))
+        raw = arrays.pop("meta", None)
+        if raw is None or raw.dtype != np.uint8 or raw.ndim != 1 or raw.size > MAX_META_BYTES:
+            raise FrameError("frame without a valid description")
+        try:
+            meta = json.loads(raw.tobytes().decode("utf-8"))
+        except (UnicodeDecodeError, ValueError, RecursionError):
+            raise FrameError("frame with an unreadable description") from None
+        if not isinstance(meta, dict):
+            raise FrameError("frame description is not an object")
+        if "value" in meta:
+            decoder = _Decoder(arrays, allow_recipes, build_recipe)
+            meta["value"] = decoder.dec(meta["value"])
+        return meta
     except FrameError:
         raise
-    except Exception as err:  # not an npz, or an object array (pickle refused)
+    except _RecipeFailed as err:
+        raise err.error from None
+    except Exception as err:  # anything else malformed: one error type for the caller
         raise FrameError(f"unreadable frame ({type(err).__name__})") from None
-    raw = arrays.pop("meta", None)
-    if raw is None or raw.dtype != np.uint8 or raw.ndim != 1 or raw.size > MAX_META_BYTES:
-        raise FrameError("frame without a valid description")
-    try:
-        meta = json.loads(raw.tobytes().decode("utf-8"))
-    except (UnicodeDecodeError, ValueError):
-        raise FrameError("frame with an unreadable description") from None
-    if not isinstance(meta, dict):
-        raise FrameError("frame description is not an object")
-    if "value" in meta:
-        meta["value"] = _Decoder(arrays, allow_recipes, build_recipe).dec(meta["value"])
-    return meta
 
 
-def read_frame(fd: int) -> bytes | None:
-    """Read one frame's payload from a file descriptor (None at end of file)."""
-    head = _read_exact(fd, 8)
+class _RecipeFailed(Exception):
+    def __init__(self, error: BaseException):
+        super().__init__(str(error))
+        self.error = error
+
+
+def read_frame(fd: int, deadline: float | None = None) -> bytes | None:
+    """Read one frame's payload from a file descriptor (None at end of file).
+
+    With ``deadline`` (a ``time.monotonic()`` value) a frame that has not arrived whole by then
+    raises ``TimeoutError``: a writer that sends half a frame and stops cannot hang the reader.
+    """
+    head = _read_exact(fd, 8, deadline)
     if head is None:
         return None
+    if len(head) < 8:
+        raise FrameError("truncated frame")
     (n,) = struct.unpack(">Q", head)
     if n > MAX_FRAME_BYTES:
         raise FrameError("frame too large")
-    body = _read_exact(fd, n)
-    if body is None:
+    body = _read_exact(fd, n, deadline)
+    if body is None or len(body) < n:
         raise FrameError("truncated frame")
     return body
 
 
-def _read_exact(fd: int, n: int) -> bytes | None:
+def _read_exact(fd: int, n: int, deadline: float | None = None) -> bytes | None:
+    import select
+    import time
+
     chunks, got = [], 0
     while got < n:
+        if deadline is not None:
+            left = deadline - time.monotonic()
+            ready = select.select([fd], [], [], max(0.0, left))[0] if left > 0 else []
+            if not ready:
+                raise TimeoutError()
         b = os.read(fd, min(n - got, 1 << 20))
         if not b:
             return None if got == 0 else b"".join(chunks)

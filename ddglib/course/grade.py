@@ -277,7 +277,7 @@ def grade_student(job: StudentJob) -> StudentResult:
             course_dir, job.assignment, time_limit=job.time_limit, make_feedback=False
         )
     (course_dir / "grading-output.log").write_text(run.log, encoding="utf-8")
-    regraded = regrading.result() if regrading is not None else None
+    regraded = regrading.result(job.time_limit + 120) if regrading is not None else None
     scores = glue.read_scores(course_dir / "gradebook.db", job.assignment, [job.student_id])
     autograded = course_dir / "autograded" / job.student_id / job.assignment
     graded = (in_process or not run.timed_out) and job.student_id in scores and autograded.is_dir()
@@ -371,6 +371,7 @@ class _Regrade:
 
     def __init__(self, job: StudentJob, submitted: Path, course_dir: Path):
         self._out: list = []
+        self._plan = job.regrade["plan"]
         self._thread = threading.Thread(
             target=self._run, args=(job, submitted, course_dir), daemon=True
         )
@@ -402,8 +403,19 @@ class _Regrade:
                 rg.RegradeResult(notes=[f"the regrade failed: {type(err).__name__}: {err}"])
             )
 
-    def result(self) -> rg.RegradeResult | None:
-        self._thread.join()
+    def result(self, timeout: float | None = None) -> rg.RegradeResult | None:
+        """The regrade's result; one still running ``timeout`` seconds from now (its own limits
+        failed to stop it) scores every cell 0, flagged for review."""
+        self._thread.join(timeout)
+        if self._thread.is_alive():  # stuck on what the submission sent it: its cells fail
+            why = "the regrade of your code did not finish within its time limit"
+            return rg.RegradeResult(
+                cells=[
+                    rg.RegradeCell(t.notebook, t.grade_id, t.points, 0.0, "fail", why, review=why)
+                    for t in self._plan.test_cells
+                ],
+                notes=[why],
+            )
         return self._out[0] if self._out else None
 
 
@@ -433,8 +445,8 @@ def _cell_rows(combined, cells, template: Path, assignment: str, graded: bool) -
                 "notebook_score": v.notebook_score,
                 "regrade_score": v.regrade_score,
                 "regrade_status": v.regrade_status,
-                "flag": "yes" if v.flag else "",
-                "regrade_message": v.message if v.regrade_status == "fail" else "",
+                "flag": "yes" if v.flag else ("review" if v.review else ""),
+                "regrade_message": v.message if v.regrade_status != "pass" else "",
             }
         )
     manual = [asdict(c) for c in cells if c.kind == "manual"]

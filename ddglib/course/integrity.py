@@ -6,7 +6,13 @@ For every automatically graded cell, :func:`combine` decides the score the stude
   cell and both scores, and the regrade's message says what failed outside the notebook);
 * the notebook never ran the cell (its kernel died earlier, or nbgrader could not grade the
   submission at all): the regrade's score, so a crash costs only what could not be earned;
-* the regrade could not replay the cell (``unavailable``): nbgrader's score, with a note.
+* the regrade could not replay the cell for a reason the submission cannot cause
+  (``unavailable``: the worker never came up, a test needs what the regrade cannot send):
+  nbgrader's score, and the cell is flagged **needs review**, never kept silently;
+* the instructor skipped the cell in ``regrade.toml`` (``skipped``): nbgrader's score, a note.
+
+Whatever the student's code does to the regrade (kill, hang or crash its worker, send what the
+grader cannot read) scores the cells concerned 0 there (``fail``), so the lower score is kept.
 
 :func:`apply_to_gradebook` writes the decided scores into the student's gradebook (and marks the
 notebook *flagged* for nbgrader's formgrader), and :func:`annotate_notebook` adds a short note to
@@ -45,10 +51,11 @@ class CellVerdict:
     score: float
     notebook_score: float | None  # None: the notebook did not run the cell
     regrade_score: float | None  # None: not regraded
-    regrade_status: str  # "pass" | "fail" | "unavailable" | "off"
-    flag: bool = False
-    source: str = "both"  # "both" | "regrade" | "notebook"
+    regrade_status: str  # "pass" | "fail" | "unavailable" | "skipped" | "off"
+    flag: bool = False  # the two scores disagree
+    source: str = "both"  # "both" | "regrade" | "notebook" | "none"
     message: str = ""
+    review: str = ""  # why the instructor should look at this cell (flagged "needs review")
 
 
 @dataclass
@@ -60,14 +67,24 @@ class Combined:
     def flagged(self) -> list[CellVerdict]:
         return [c for c in self.cells if c.flag]
 
+    @property
+    def to_review(self) -> list[CellVerdict]:
+        return [c for c in self.cells if c.review]
+
     def flag_text(self) -> str:
-        """The grades.csv flag: which tests disagreed, with both scores."""
-        parts = [
-            f"{c.grade_id} (notebook {c.notebook_score:g}, regrade {c.regrade_score:g} of "
-            f"{c.max_score:g})"
+        """The grades.csv flag: which tests disagreed, with both scores; which need review."""
+        parts = []
+        disagree = [
+            f"{c.grade_id} (notebook {_pts(c.notebook_score)}, regrade {_pts(c.regrade_score)} "
+            f"of {c.max_score:g})"
             for c in self.flagged
         ]
-        return ("regrade disagrees: " + "; ".join(parts)) if parts else ""
+        if disagree:
+            parts.append("regrade disagrees: " + "; ".join(disagree))
+        review = [f"{c.grade_id} ({c.review})" for c in self.to_review]
+        if review:
+            parts.append("needs review: " + "; ".join(review))
+        return " | ".join(parts)
 
     def score(self) -> float:
         return sum(c.score for c in self.cells)
@@ -115,13 +132,20 @@ def combine(
         not_run = notebook is None or gid in death.get("not_run", [])
         n = None if not_run else float((notebook or {}).get((nb, gid), 0.0))
         r_cell = reg.get((nb, gid))
+        review = ""
         if r_cell is None:
             r, status, msg = None, "off", ""
-        elif r_cell.status == "unavailable":
-            r, status, msg = None, "unavailable", r_cell.message
+            if regrade is not None:  # the regrade ran but has nothing for this cell
+                r, status, msg = None, "unavailable", "the regrade has no result for this cell"
+                review = "not regraded"
+        elif r_cell.status in ("unavailable", "skipped"):
+            r, status, msg = None, r_cell.status, r_cell.message
+            if r_cell.status == "unavailable":
+                review = f"not regraded: {r_cell.review or r_cell.message}"[:300]
         else:
             r, status, msg = float(r_cell.score), r_cell.status, r_cell.message
-        v = CellVerdict(nb, gid, float(points), 0.0, n, r, status, message=msg)
+            review = r_cell.review[:300]
+        v = CellVerdict(nb, gid, float(points), 0.0, n, r, status, message=msg, review=review)
         if n is None and r is None:
             v.score, v.source = 0.0, "none"
         elif n is None:
@@ -134,8 +158,17 @@ def combine(
         out.cells.append(v)
     unavailable = [c.grade_id for c in out.cells if c.regrade_status == "unavailable"]
     if unavailable:
-        out.notes.append(f"not regraded (nbgrader's score stands): {', '.join(unavailable)}")
+        out.notes.append(
+            f"not regraded (nbgrader's score stands, flagged for review): {', '.join(unavailable)}"
+        )
+    skipped = [c.grade_id for c in out.cells if c.regrade_status == "skipped"]
+    if skipped:
+        out.notes.append(f"not regraded (regrade.toml skips them): {', '.join(skipped)}")
     return out
+
+
+def _pts(x: float | None) -> str:
+    return "-" if x is None else f"{x:g}"
 
 
 def apply_to_gradebook(db: Path, assignment: str, student: str, combined: Combined) -> bool:
@@ -169,7 +202,7 @@ def apply_to_gradebook(db: Path, assignment: str, student: str, combined: Combin
                     grade = gb.find_grade(c.grade_id, nb_name, assignment, student)
                     if grade.auto_score is None or abs(float(grade.auto_score) - c.score) > _EPS:
                         grade.auto_score = c.score
-            if any(c.flag for c in cells):
+            if any(c.flag or c.review for c in cells):
                 sub_nb.flagged = True
         gb.db.commit()
     return True

@@ -35,7 +35,6 @@ import compileall
 import contextlib
 import importlib
 import os
-import select
 import shutil
 import signal
 import subprocess
@@ -494,19 +493,14 @@ class _Worker:
             raise _WorkerGone() from None
 
     def receive(self, timeout: float | None) -> dict:
-        """The next message; raises TimeoutError or _WorkerGone."""
+        """The next message, read and decoded strictly.
+
+        Raises ``TimeoutError`` (nothing, or only part of a frame, within ``timeout``),
+        :class:`_WorkerGone` (the worker closed its end) or :class:`wire.FrameError` (it sent
+        something the protocol does not allow); nothing else.
+        """
         deadline = None if timeout is None else time.monotonic() + timeout
-        while True:
-            left = None if deadline is None else max(0.0, deadline - time.monotonic())
-            ready, _, _ = select.select([self.from_r], [], [], left)
-            if ready:
-                break
-            if deadline is not None and time.monotonic() >= deadline:
-                raise TimeoutError()
-        try:
-            payload = wire.read_frame(self.from_r)
-        except wire.FrameError:
-            raise _WorkerGone() from None
+        payload = wire.read_frame(self.from_r, deadline)
         if payload is None:
             raise _WorkerGone()
         return wire.decode_payload(payload)
@@ -584,17 +578,19 @@ class _Session:
         )
         try:
             hello = self.worker.receive(min(120.0, self._left() + 1))
-        except (TimeoutError, _WorkerGone):
+        except (TimeoutError, _WorkerGone, wire.FrameError):
             rc = self.worker.returncode()
             self.worker.kill()
             self.worker = None
             tail = _tail(self.work / "worker-stderr.log")
             why = describe_exit(rc, self.use_bwrap, "it")
-            raise Unavailable(f"the regrade worker did not start ({why}){tail}") from None
+            self._not_started(f"the regrade worker did not start ({why}){tail}")
+            return
         if hello.get("op") != "hello":
             self.worker.kill()
             self.worker = None
-            raise Unavailable(f"the regrade worker did not start: {hello.get('error', hello)}")
+            self._not_started(f"the regrade worker did not start: {hello.get('error', hello)}")
+            return
         for label, src in self.cells:
             if label in self.bad_cells:
                 continue
@@ -606,7 +602,7 @@ class _Session:
                 self.bad_cells[label] = f"did not finish within {limit:g} s"
                 self._restart_after_failure()
                 return
-            except _WorkerGone:
+            except (_WorkerGone, wire.FrameError):
                 rc = self.worker.returncode()
                 self.bad_cells[label] = describe_exit(rc, self.use_bwrap, "the worker")
                 self._restart_after_failure()
@@ -614,6 +610,13 @@ class _Session:
             if reply.get("error"):
                 self.cell_errors.setdefault(label, str(reply["error"]))
             self.worker.clean_up_strays()
+
+    def _not_started(self, why: str) -> None:
+        """No worker came up. Before any of the student's code ran, that is the kit's own
+        failure (the sandbox, the installation); after, the student's code may be the cause."""
+        if self.n_started <= 1:
+            raise Unavailable(why)
+        self.broken = f"the process running your code could not be started again ({why})"
 
     def _restart_after_failure(self) -> None:
         if self.worker is not None:
@@ -635,6 +638,11 @@ class _Session:
             self._start()
         if self.broken:
             raise _Broken(self.broken)
+
+    def restart_after_interrupt(self) -> None:
+        """A cell was stopped while the worker may still be busy: start afresh."""
+        if self.worker is not None:
+            self._restart_after_failure()
 
     def close(self) -> None:
         if self.worker is not None:
@@ -703,14 +711,23 @@ class _Session:
             raise ProcessDied(how) from None
         except wire.FrameError as err:
             self._restart_after_failure()
-            raise ProcessDied(f"it sent back something unreadable ({err})") from None
+            raise ProcessDied(f"it sent back something the grader cannot read ({err})") from None
         self.worker.clean_up_strays()
-        op = reply.get("op")
-        if op == "result":
-            return _opaque_rejected(reply.get("value"))
-        if op == "raised":
-            raise _student_exception(reply)
-        raise ProcessDied("the worker gave an unexpected answer")
+        op = reply.get("op") if isinstance(reply, dict) else None
+        try:
+            if op == "result":
+                return _opaque_rejected(reply.get("value"))
+            if op == "raised":
+                exc = _student_exception(reply)
+            else:
+                exc = None
+        except Exception as err:  # nothing the worker sends may break the grading process
+            self._restart_after_failure()
+            raise ProcessDied(f"it sent back something the grader cannot use ({err})") from None
+        if exc is not None:
+            raise exc
+        self._restart_after_failure()
+        raise ProcessDied("the process running this code gave an answer the grader cannot use")
 
     def get(self, name: str):
         """The student's top-level ``name``: ("missing" | "callable" | "value", value, module)."""
@@ -719,12 +736,15 @@ class _Session:
             assert self.worker is not None
             self.worker.send({"op": "get", "name": name})
             reply = self.worker.receive(min(30.0, self._left()) + 2)
-        except (_Broken, TimeoutError, _WorkerGone, wire.FrameError):
+            value = _opaque_rejected(reply.get("value"))
+            kind, module = str(reply.get("kind")), reply.get("module")
+        except Unavailable:
+            raise
+        except Exception:  # died, hung, or sent what the grader cannot read: not defined
             if self.worker is not None:
                 self._restart_after_failure()
             return "missing", None, None
-        value = _opaque_rejected(reply.get("value"))
-        return str(reply.get("kind")), value, reply.get("module")
+        return kind, value, module if isinstance(module, str) else None
 
     def resolve(self, name: str, ns: dict) -> None:
         """Put the student's ``name`` into the replay's namespace ``ns`` (if the student has it)."""
@@ -745,6 +765,64 @@ class _Broken(Exception):
     pass
 
 
+class ReferenceFailed(Exception):
+    """The instructor's reference raised on a test's inputs: the cell scores 0 in the regrade
+    (its inputs may be the student's results) and the submission is flagged for review."""
+
+
+class _CellTimeLimit(BaseException):
+    """Raised asynchronously in the replay's thread when a test cell runs past its limit."""
+
+
+# G.compare's own keywords (not passed to the functions it compares)
+_COMPARE_KEYWORDS = {
+    "mesh", "rtol", "atol", "sign", "item", "time_limit", "fields", "geometry", "uv_faces"
+}  # fmt: skip
+
+
+class _Watchdog:
+    """Stops a test cell whose replay runs too long, in the trusted process.
+
+    The checks of a test cell run here, on the student's results: a result built to make them
+    slow (a trajectory of ten million steps that the test loops over) must not hang the
+    regrade. Past the cell's deadline the replay's thread gets :class:`_CellTimeLimit` raised
+    in it (``PyThreadState_SetAsyncExc``), at the next Python instruction it runs.
+    """
+
+    def __init__(self):
+        import threading
+
+        self.target = threading.get_ident()
+        self.deadline: float | None = None
+        self._lock = threading.Lock()
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self._run, daemon=True, name="ddg-regrade-watch")
+        self._thread.start()
+
+    def _run(self) -> None:
+        import ctypes
+
+        while not self._stop.wait(0.2):
+            with self._lock:  # never fires once disarm() has returned
+                if self.deadline is not None and time.monotonic() > self.deadline:
+                    self.deadline = None
+                    ctypes.pythonapi.PyThreadState_SetAsyncExc(
+                        ctypes.c_ulong(self.target), ctypes.py_object(_CellTimeLimit)
+                    )
+
+    def arm(self, seconds: float) -> None:
+        with self._lock:
+            self.deadline = time.monotonic() + seconds
+
+    def disarm(self) -> None:
+        with self._lock:
+            self.deadline = None
+
+    def stop(self) -> None:
+        self._stop.set()
+        self._thread.join(timeout=5)
+
+
 class ProcessDied(Exception):
     """The worker running the student's code died (or hung) while a call ran."""
 
@@ -757,12 +835,32 @@ def _tail(path: Path, n: int = 600) -> str:
     return f": {text[-n:]}" if text else ""
 
 
+class _Opaque:
+    """Base of the stand-ins for objects the worker could not send."""
+
+    __slots__ = ()
+
+
 def _opaque(type_name: str):
     """A behaviourless stand-in for an object the worker could not send (named like it)."""
     module, _, name = type_name.rpartition(".")
     name = name if name.isidentifier() else "object"
-    cls = type(name, (), {"__module__": module or "builtins", "__slots__": ()})
+    cls = type(name, (_Opaque,), {"__module__": module or "builtins", "__slots__": ()})
     return cls()
+
+
+def _holds_opaque(x, depth=0) -> bool:
+    if isinstance(x, _Opaque):
+        return True
+    if depth < 30 and isinstance(x, (list, tuple)):
+        return any(_holds_opaque(i, depth + 1) for i in x)
+    if depth < 30 and isinstance(x, dict):
+        return any(_holds_opaque(i, depth + 1) for i in x.values())
+    return False
+
+
+class UnreadableArgument(ValueError):
+    """An argument of a call is an object the student's code returned that is not plain data."""
 
 
 def _opaque_rejected(x, depth=0):
@@ -778,6 +876,11 @@ def _opaque_rejected(x, depth=0):
 
 def _check_sendable(value) -> None:
     """Raise Unavailable when an argument is not plain data (the worker could not rebuild it)."""
+    if _holds_opaque(value):
+        raise UnreadableArgument(
+            "an argument is an object your code returned earlier that is not plain data "
+            "(numbers, arrays, tuples, lists), so it cannot be passed on"
+        )
     enc = wire._Encoder(allow_recipes=True)
     tree = enc.enc(value)
 
@@ -845,7 +948,13 @@ def call(name, *args, time_limit=None, **kwargs):
 
 def compare(name, *args, time_limit=None, **kwargs):
     __regrade__.prepare(name, globals(), time_limit)
-    return __grading__.compare(name, *args, time_limit=time_limit, **kwargs)
+    try:
+        return __grading__.compare(name, *args, time_limit=time_limit, **kwargs)
+    except __grading__.GradingError:
+        raise
+    except Exception as err:
+        __regrade__.reference_failed(name, args, kwargs, err)
+        raise
 
 
 def student(name, namespace=None):
@@ -861,6 +970,22 @@ class _Hooks:
     def prepare(self, name, ns, time_limit):
         self.session.time_limit = time_limit
         self.session.resolve(str(name), ns)
+
+    def reference_failed(self, name, args, kwargs, err):
+        """``G.compare`` raised outside the student's function: if the reference itself raises
+        on these inputs, say so (the inputs may still come from the student's own results)."""
+        import copy
+
+        import ddglib
+
+        rest = {k: v for k, v in kwargs.items() if k not in _COMPARE_KEYWORDS}
+        try:
+            getattr(ddglib, name)(*copy.deepcopy(args), **copy.deepcopy(rest))
+        except Exception as ref_err:
+            raise ReferenceFailed(
+                f"the reference ddglib.{name} raised {type(ref_err).__name__}: "
+                f"{_one_line(ref_err, 300)} on this test's inputs"
+            ) from None
 
 
 def _grading_proxy(session: _Session, ns: dict):
@@ -971,8 +1096,9 @@ class RegradeCell:
     grade_id: str
     points: float
     score: float
-    status: str  # "pass" | "fail" | "unavailable"
+    status: str  # "pass" | "fail" | "unavailable" | "skipped"
     message: str = ""
+    review: str = ""  # why the instructor should look at this cell ("" when there is no need)
 
 
 @dataclass
@@ -1050,10 +1176,20 @@ def regrade(
             exclude=list(exclude or []),
             deadline=deadline,
         )
+        cells_out: list[RegradeCell] = []
         try:
-            result.cells += _replay(session, plan, plan_nb)
+            _replay(session, plan, plan_nb, cells_out)
+        except Exception as err:  # the regrade's own failure, not caused by anything sent to it
+            why = f"the regrade failed: {type(err).__name__}: {_one_line(err, 300)}"
+            done = {c.grade_id for c in cells_out}
+            cells_out += [
+                RegradeCell(name, t.grade_id, t.points, 0.0, "unavailable", why, review=why)
+                for t in plan_nb.tests
+                if t.grade_id not in done
+            ]
         finally:
             session.close()
+        result.cells += cells_out
         for label, what in session.bad_cells.items():
             result.notes.append(f"{name}: cell {label} {what} in the regrade and was skipped")
         if session.broken:
@@ -1063,58 +1199,78 @@ def regrade(
     return result
 
 
-def _replay(session: _Session, plan: AssignmentPlan, plan_nb: NotebookPlan) -> list[RegradeCell]:
+def _replay(
+    session: _Session, plan: AssignmentPlan, plan_nb: NotebookPlan, out: list[RegradeCell]
+) -> None:
+    """Replay every test cell of ``plan_nb``; append one :class:`RegradeCell` each to ``out``.
+
+    Every way the student's code can make a replay fail scores the cell 0 (``fail``): its
+    function raising, dying, hanging, sending what the grader cannot read, a worker that cannot
+    be kept running, checks that fail or run too long on its results. ``unavailable`` is kept
+    for what the submission cannot cause (a worker that never came up before any student code
+    ran, a test that needs what the regrade cannot send); those cells are flagged for review.
+    """
     from ddglib import grading
 
-    out = []
+    def add(t, score, status, message="", review=""):
+        out.append(
+            RegradeCell(
+                plan_nb.name, t.grade_id, t.points, score, status, _one_line(message), review
+            )
+        )
+
     try:
         session.ensure()
         ns = _namespace(session, plan_nb)
-    except (Unavailable, _Broken) as err:
-        return [
-            RegradeCell(plan_nb.name, t.grade_id, t.points, 0.0, "unavailable", _one_line(err))
-            for t in plan_nb.tests
-        ]
-    for t in plan_nb.tests:
-        if t.grade_id in plan.skip:
-            out.append(
-                RegradeCell(
-                    plan_nb.name,
-                    t.grade_id,
-                    t.points,
-                    0.0,
-                    "unavailable",
-                    f"not regraded: {plan.skip[t.grade_id]}",
-                )
-            )
-            continue
-        try:
-            code = compile(t.source, f"<test cell {t.grade_id}>", "exec")
-            missing_instructor = []
-            for name in sorted(_free_names(t.source) - set(ns)):
-                session.resolve(name, ns)
-                if name not in ns and name in plan_nb.instructor_names:
-                    missing_instructor.append(name)
-            if missing_instructor:
-                raise Unavailable(
-                    f"the test uses {', '.join(missing_instructor)} from an instructor cell "
-                    "that the regrade does not run"
-                )
-            with grading._without_traps():  # the worker blocks the references itself
-                exec(code, ns)
-        except Unavailable as err:
-            out.append(
-                RegradeCell(plan_nb.name, t.grade_id, t.points, 0.0, "unavailable", _one_line(err))
-            )
-            continue
-        except grading.GradingError as err:
-            out.append(RegradeCell(plan_nb.name, t.grade_id, t.points, 0.0, "fail", _one_line(err)))
-            continue
-        except Exception as err:  # an assert, or an error in the test's own code on bad data
-            text = f"{type(err).__name__}: {err}"
-            out.append(
-                RegradeCell(plan_nb.name, t.grade_id, t.points, 0.0, "fail", _one_line(text))
-            )
-            continue
-        out.append(RegradeCell(plan_nb.name, t.grade_id, t.points, t.points, "pass"))
-    return out
+    except Unavailable as err:
+        for t in plan_nb.tests:
+            add(t, 0.0, "unavailable", str(err), review=_one_line(err))
+        return
+    except _Broken as err:
+        for t in plan_nb.tests:
+            add(t, 0.0, "fail", f"not run: {err}")
+        return
+    limit = 1.5 * plan.cell_time_limit + 5.0
+    watchdog = _Watchdog()
+    try:
+        for t in plan_nb.tests:
+            if t.grade_id in plan.skip:
+                add(t, 0.0, "skipped", f"not regraded: {plan.skip[t.grade_id]}")
+                continue
+            try:
+                try:
+                    watchdog.arm(limit)
+                    _run_test(session, plan_nb, t, ns, grading)
+                finally:
+                    watchdog.disarm()
+            except _CellTimeLimit:
+                session.restart_after_interrupt()
+                add(t, 0.0, "fail", f"the test did not finish within {limit:g} s on your results")
+            except Unavailable as err:
+                add(t, 0.0, "unavailable", str(err), review=_one_line(err))
+            except ReferenceFailed as err:
+                add(t, 0.0, "fail", str(err), review=str(err))
+            except grading.GradingError as err:
+                add(t, 0.0, "fail", str(err))
+            except Exception as err:  # an assert, or an error in the test's own code on bad data
+                add(t, 0.0, "fail", f"{type(err).__name__}: {err}")
+            else:
+                add(t, t.points, "pass")
+    finally:
+        watchdog.stop()
+
+
+def _run_test(session: _Session, plan_nb: NotebookPlan, t: TestCell, ns: dict, grading) -> None:
+    code = compile(t.source, f"<test cell {t.grade_id}>", "exec")
+    missing_instructor = []
+    for name in sorted(_free_names(t.source) - set(ns)):
+        session.resolve(name, ns)
+        if name not in ns and name in plan_nb.instructor_names:
+            missing_instructor.append(name)
+    if missing_instructor:
+        raise Unavailable(
+            f"the test uses {', '.join(missing_instructor)} from an instructor cell "
+            "that the regrade does not run"
+        )
+    with grading._without_traps():  # the worker blocks the references itself
+        exec(code, ns)
