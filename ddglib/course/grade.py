@@ -44,10 +44,11 @@ from . import nbgrader_glue as glue
 from . import notebooks as nbs
 from . import regrade as rg
 from . import sandbox as sb
-from .feedback import publish_feedback
+from .feedback import publish_feedback, write_verdicts
 from .kernel import KERNEL_STATUS_FILE, course_config_lines
 from .layout import Course, CourseError
 from .release import prepare_template
+from .sanitize import sanitize_notebook
 from .state import GradingState, files_fingerprint, settings_fingerprint
 from .submissions import Found, discover
 
@@ -312,7 +313,8 @@ def grade_student(job: StudentJob) -> StudentResult:
         return done(FAILED, f"nbgrader could not grade the submission: {why}{by_regrade}")
     for path in sorted(autograded.glob("*.ipynb")):
         integrity.annotate_notebook(path, combined)
-    notes += publish_feedback(course_dir, job.assignment, job.student_id, job.secret_hidden)
+    write_verdicts(autograded, combined)
+    _sanitize_notebooks(course_dir, template, job)
     parts = []
     for nb_name, d in deaths.items():
         where = d.get("grade_id") or f"cell {d.get('cell_index')}"
@@ -321,11 +323,34 @@ def grade_student(job: StudentJob) -> StudentResult:
             f"{d.get('description', 'the kernel died')} in {where} of {nb_name}.ipynb"
             + (f"; the regrade scored the {len(later)} test cells after it" if later else "")
         )
+    student_notes = [f"Your notebook's kernel stopped while grading: {p}." for p in parts] + (
+        [f"Grading was stopped after {job.time_limit:g} s."] if run.timed_out else []
+    )
+    notes += publish_feedback(
+        course_dir, job.assignment, job.student_id, job.secret_hidden, notes=student_notes
+    )
     if run.timed_out or any(d.get("stopped") for d in deaths.values()):
         return done(TIMEOUT, "; ".join(parts) or f"grading took longer than {job.time_limit:g} s")
     if deaths:
         return done(KERNEL_DIED, "; ".join(parts))
     return done(GRADED)
+
+
+def _sanitize_notebooks(course_dir: Path, template: Path, job: StudentJob) -> None:
+    """Make the student's notebooks under the grading folder safe to render (the formgrader
+    shows the autograded ones inside the instructor's Jupyter): see :mod:`.sanitize`."""
+    trusted = set()
+    for path in (template / "source" / job.assignment).glob("*.ipynb"):
+        for cell in nbs.read(path).cells:
+            if cell.cell_type == "markdown" and not nbs.nbgrader_meta(cell).get("solution"):
+                src = cell.source if isinstance(cell.source, str) else "".join(cell.source)
+                trusted.add(src)
+    for step in ("autograded", "submitted"):
+        for path in sorted((course_dir / step / job.student_id / job.assignment).glob("*.ipynb")):
+            try:
+                nbs.write(sanitize_notebook(nbs.read(path), trusted), path)
+            except Exception:  # unreadable as a notebook: nothing a renderer could show
+                path.unlink()
 
 
 def _autograde_here(course_dir: Path, assignment: str, time_limit: float) -> glue.IsolatedRun:

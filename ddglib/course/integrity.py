@@ -56,6 +56,7 @@ class CellVerdict:
     source: str = "both"  # "both" | "regrade" | "notebook" | "none"
     message: str = ""
     review: str = ""  # why the instructor should look at this cell (flagged "needs review")
+    images: list[str] = field(default_factory=list)  # the regrade's pictures of the error
 
 
 @dataclass
@@ -146,6 +147,8 @@ def combine(
             r, status, msg = float(r_cell.score), r_cell.status, r_cell.message
             review = r_cell.review[:300]
         v = CellVerdict(nb, gid, float(points), 0.0, n, r, status, message=msg, review=review)
+        if r_cell is not None:
+            v.images = list(r_cell.images)
         if n is None and r is None:
             v.score, v.source = 0.0, "none"
         elif n is None:

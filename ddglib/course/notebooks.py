@@ -158,9 +158,7 @@ def secret_lines(nb, min_chars: int = MIN_SECRET_CHARS) -> dict[str, set[str]]:
     public_text = "\n".join(ln.strip() for ln in public)
     return {
         kind: {
-            s
-            for s in (ln.strip() for ln in lines)
-            if len(s) >= min_chars and s not in public_text
+            s for s in (ln.strip() for ln in lines) if len(s) >= min_chars and s not in public_text
         }
         for kind, lines in secret.items()
     }

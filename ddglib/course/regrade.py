@@ -1099,6 +1099,7 @@ class RegradeCell:
     status: str  # "pass" | "fail" | "unavailable" | "skipped"
     message: str = ""
     review: str = ""  # why the instructor should look at this cell ("" when there is no need)
+    images: list[str] = field(default_factory=list)  # base64 PNGs of the error, drawn here
 
 
 @dataclass
@@ -1213,11 +1214,13 @@ def _replay(
     from ddglib import grading
 
     def add(t, score, status, message="", review=""):
+        images = [] if status == "pass" else figures[:3]
         out.append(
             RegradeCell(
-                plan_nb.name, t.grade_id, t.points, score, status, _one_line(message), review
+                plan_nb.name, t.grade_id, t.points, score, status, _one_line(message), review,
+                images,
             )
-        )
+        )  # fmt: skip
 
     try:
         session.ensure()
@@ -1231,16 +1234,19 @@ def _replay(
             add(t, 0.0, "fail", f"not run: {err}")
         return
     limit = 1.5 * plan.cell_time_limit + 5.0
+    figures: list[str] = []
     watchdog = _Watchdog()
     try:
         for t in plan_nb.tests:
             if t.grade_id in plan.skip:
                 add(t, 0.0, "skipped", f"not regraded: {plan.skip[t.grade_id]}")
                 continue
+            figures: list[str] = []
             try:
                 try:
                     watchdog.arm(limit)
-                    _run_test(session, plan_nb, t, ns, grading)
+                    with _collect_figures(figures):
+                        _run_test(session, plan_nb, t, ns, grading)
                 finally:
                     watchdog.disarm()
             except _CellTimeLimit:
@@ -1258,6 +1264,40 @@ def _replay(
                 add(t, t.points, "pass")
     finally:
         watchdog.stop()
+
+
+_FIGURES = __import__("threading").local()
+
+
+@contextlib.contextmanager
+def _collect_figures(into: list[str]):
+    """Keep the error pictures that ``ddglib.grading`` draws while a test cell replays here.
+
+    In the notebook they are displayed by the student's kernel (so the feedback cannot trust
+    them); here they are drawn by the grading process from the student's results, as data.
+    """
+    from ddglib import grading_figures
+
+    if not getattr(grading_figures._display_png, "_ddg_collecting", False):
+        original = grading_figures._display_png
+
+        def display_png(png: bytes) -> bool:
+            sink = getattr(_FIGURES, "sink", None)
+            if sink is None:
+                return original(png)
+            if len(sink) < 3 and len(png) < 2_000_000:
+                import base64
+
+                sink.append(base64.b64encode(png).decode("ascii"))
+            return True
+
+        display_png._ddg_collecting = True
+        grading_figures._display_png = display_png
+    _FIGURES.sink = into
+    try:
+        yield into
+    finally:
+        _FIGURES.sink = None
 
 
 def _run_test(session: _Session, plan_nb: NotebookPlan, t: TestCell, ns: dict, grading) -> None:
