@@ -489,9 +489,12 @@ def _summary(assignment, student, name, tests, src_nb, grades, notes) -> str:
                 manual += g.score
     rows = [("Automatic tests", f"{auto:g} of {auto_max:g} points")]
     if manual_max:
-        text = f"{manual:g} of {manual_max - pending:g} points graded"
-        if pending:
-            text += f"; {pending:g} points awaiting manual grading"
+        if pending >= manual_max:
+            text = f"awaiting manual grading ({manual_max:g} points)"
+        else:
+            text = f"{manual:g} of {manual_max - pending:g} points graded"
+            if pending:
+                text += f"; {pending:g} points awaiting manual grading"
         rows.append(("Written answers", text))
     total = f"{auto + manual:g} of {auto_max + manual_max:g} points"
     if pending:

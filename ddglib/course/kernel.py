@@ -106,13 +106,13 @@ class SandboxedKernelManager(AsyncKernelManager):
     async def _async_pre_start_kernel(self, **kw):
         if self._sandbox is None:
             self._sandbox = self._make_sandbox()
-        box = self._sandbox.box
+        sandbox = self._sandbox
         if self.use_bwrap:
-            # no network in the sandbox: talk over Unix sockets in the box
+            # no network in the sandbox: talk over Unix sockets in the folder it shares
             self.transport = "ipc"
-            self.ip = str(box / "k")
-        self.connection_file = str(box / "kernel.json")
-        kw["cwd"] = str(box)
+            self.ip = str(sandbox.comm / "k")
+        self.connection_file = str(sandbox.comm / "kernel.json")
+        kw["cwd"] = str(sandbox.work)
         return await super()._async_pre_start_kernel(**kw)
 
     def format_kernel_cmd(self, extra_arguments=None):
@@ -125,34 +125,41 @@ class SandboxedKernelManager(AsyncKernelManager):
     _watch: sb.StrayWatch | None = None
     stopped_because: str | None = None
 
-    _output = None
+    _output: sb.OutputSink | None = None
 
     async def _async_launch_kernel(self, kernel_cmd, **kw):
         # The kernel process's own stdout and stderr (ipykernel's start-up banner, a crash
         # report, whatever student code writes to descriptors 1 and 2) go to a file beside the
-        # box, not to the grader's terminal; cell output travels over the kernel protocol. The
-        # sandbox's file size limit bounds it.
-        if self._output is None and self._sandbox is not None:
+        # box, not to the grader's terminal; cell output travels over the kernel protocol. At
+        # most sandbox.OUTPUT_BYTES of it are kept.
+        if self._sandbox is not None:
             box = self._sandbox.box
-            self._output = open(box.parent / f"{box.name}.kernel-output.txt", "ab")  # noqa: SIM115
-        if self._output is not None:
-            kw.setdefault("stdout", self._output)
-            kw.setdefault("stderr", self._output)
-        await super()._async_launch_kernel(kernel_cmd, **kw)
+            self._output = sb.OutputSink(box.parent / f"{box.name}.kernel-output.txt")
+            kw.setdefault("stdout", self._output.write_fd)
+            kw.setdefault("stderr", self._output.write_fd)
+        try:
+            await super()._async_launch_kernel(kernel_cmd, **kw)
+        finally:
+            if self._output is not None:
+                self._output.close_writer()
         _LIVE.add(self)
         pid = getattr(self.provisioner, "pid", None)
         if pid is not None:
             if self._watch is not None:
                 self._watch.stop()
-            self._watch = sb.StrayWatch(pid, nested=self.use_bwrap).start()
+            self._watch = sb.StrayWatch(
+                pid, nested=self.use_bwrap, sandbox=self._sandbox, on_kill=self._stopped
+            ).start()
+
+    def _stopped(self, why: str) -> None:
+        self.stopped_because = why
 
     async def _async_cleanup_resources(self, restart: bool = False) -> None:
         if self._watch is not None:
             self._watch.stop()
         await super()._async_cleanup_resources(restart)
-        if not restart and self._output is not None:
-            self._output.close()
-            self._output = None
+        if not restart and self._sandbox is not None:
+            self._sandbox.release()
 
     @property
     def sandbox_pid(self) -> int | None:

@@ -471,19 +471,22 @@ class _Worker:
             argv = [sys.executable, "-I", "-c", boot, files.root, str(files.worker), str(to_r)]
             argv.append(str(from_w))
         self.errlog = errlog
-        with open(errlog, "ab") as err:
+        sink = sb.OutputSink(Path(errlog))
+        try:
             self.proc = subprocess.Popen(
                 self.sandbox.command(argv),
                 pass_fds=(to_r, from_w),
                 stdin=subprocess.DEVNULL,
                 stdout=subprocess.DEVNULL,
-                stderr=err,
+                stderr=sink.write_fd,
                 start_new_session=True,
             )
+        finally:
+            sink.close_writer()
         os.close(to_r)
         os.close(from_w)
         self.use_bwrap = use_bwrap
-        self.watch = sb.StrayWatch(self.proc.pid, nested=use_bwrap).start()
+        self.watch = sb.StrayWatch(self.proc.pid, nested=use_bwrap, sandbox=self.sandbox).start()
 
     def send(self, meta: dict, value=None, has_value=False) -> None:
         frame = wire.encode_frame(meta, value, has_value=has_value, allow_recipes=True)
@@ -526,6 +529,7 @@ class _Worker:
         for fd in (self.to_w, self.from_r):
             with contextlib.suppress(OSError):
                 os.close(fd)
+        self.sandbox.release()
         shutil.rmtree(self.sandbox.box, ignore_errors=True)
 
 

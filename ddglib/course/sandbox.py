@@ -98,6 +98,10 @@ class Limits:
     ``memory_bytes`` limits the data segment (``RLIMIT_DATA``: heap and private writable
     mappings, which is what numpy allocates), not the address space, so that thread stacks and
     shared libraries do not count. ``processes`` counts threads too (a kernel uses about ten).
+    ``tmp_bytes`` and ``box_bytes`` size the sandbox's ``/tmp`` and its working folder, both
+    memory file systems (tmpfs) with bubblewrap. Where control groups can be used
+    (:mod:`.cgroups`), the whole sandbox, every process and both file systems together, is
+    held to :meth:`group_memory_bytes` and ``processes``.
     """
 
     cpu_seconds: int | None = 900
@@ -105,6 +109,14 @@ class Limits:
     processes: int | None = 96
     file_bytes: int | None = 256 * _MiB
     open_files: int | None = 1024
+    tmp_bytes: int | None = 256 * _MiB
+    box_bytes: int | None = 256 * _MiB
+
+    def group_memory_bytes(self) -> int | None:
+        """What the sandbox's control group may hold: its processes and its two tmpfs."""
+        if self.memory_bytes is None:
+            return None
+        return int(self.memory_bytes) + int(self.tmp_bytes or 0) + int(self.box_bytes or 0)
 
     def rlimits(self) -> dict[str, int]:
         out = {"RLIMIT_CORE": 0}
@@ -125,6 +137,13 @@ class Limits:
     @classmethod
     def from_dict(cls, d: dict | None) -> Limits:
         return cls(**(d or {}))
+
+
+#: The most the sandbox may keep in its folder on the host's disk (the kernel's connection file
+#: and sockets): past it the sandbox is killed. Its working folder and /tmp are tmpfs instead.
+COMM_BYTES = 1 * _MiB
+#: The most of a sandboxed process's own stdout and stderr kept on the host's disk.
+OUTPUT_BYTES = 1 * _MiB
 
 
 @dataclass(frozen=True)
@@ -243,15 +262,48 @@ class Sandbox:
     extra_readonly: list[str] = field(default_factory=list)
     uid: int | None = None
     use_bwrap: bool = True
+    cgroup: object | None = None  # a cgroups.Cgroup once prepared, where the machine allows
+
+    @property
+    def work(self) -> Path:
+        """The working folder of the code inside (a sized tmpfs with bubblewrap)."""
+        return Path(self.box) / "work"
+
+    @property
+    def comm(self) -> Path:
+        """The only folder the sandbox shares with the host (kernel connection file, sockets)."""
+        return Path(self.box) / "comm"
 
     def prepare(self) -> Path:
-        """Create the box (owned by the sandbox user when the grader is root)."""
+        """Create the box (owned by the sandbox user when the grader is root), and its control
+        group where the machine allows one."""
+        from . import cgroups
+
         self.box = Path(self.box).resolve()
-        self.box.mkdir(parents=True, exist_ok=True)
-        if self.uid is not None and self.use_bwrap:
-            os.chown(self.box, self.uid, self.uid)
-            os.chmod(self.box, 0o700)
+        for d in (self.box, self.work, self.comm):
+            d.mkdir(parents=True, exist_ok=True)
+            if self.uid is not None and self.use_bwrap:
+                os.chown(d, self.uid, self.uid)
+                os.chmod(d, 0o700)
+        if self.cgroup is None:
+            self.cgroup = cgroups.create(self.limits.group_memory_bytes(), self.limits.processes)
         return self.box
+
+    def release(self) -> None:
+        """Remove the control group (killing anything still in it)."""
+        if self.cgroup is not None:
+            self.cgroup.remove()
+            self.cgroup = None
+
+    def comm_bytes(self) -> int:
+        """What the sandbox has put in its shared folder on the host's disk."""
+        total = 0
+        for root, dirs, files in os.walk(self.comm):
+            total += 4096 * len(dirs)
+            for name in files:
+                with contextlib.suppress(OSError):
+                    total += os.lstat(os.path.join(root, name)).st_blocks * 512 + 512
+        return total
 
     def give(self, path: Path) -> None:
         """Hand a file the grader wrote into the box over to the sandbox user."""
@@ -280,7 +332,7 @@ class Sandbox:
             "NUMEXPR_NUM_THREADS": "1",
         }
         if not self.use_bwrap:  # no private /tmp: keep the scratch folders inside the box
-            scratch = str(self.box / ".scratch")
+            scratch = str(self.work / ".scratch")
             for k in ("HOME", "TMPDIR", "MPLCONFIGDIR", "IPYTHONDIR", "XDG_CACHE_HOME"):
                 env[k] = scratch + env[k].removeprefix("/tmp")
             for k in ("JUPYTER_RUNTIME_DIR", "JUPYTER_CONFIG_DIR", "JUPYTER_DATA_DIR"):
@@ -297,8 +349,9 @@ class Sandbox:
         if not (hasattr(os, "geteuid") and os.geteuid() == 0):
             args += ["--unshare-user", "--disable-userns"]
         # the private /tmp first: what is bound below may live under the host's /tmp (a
-        # virtual environment or a checkout there), and a later tmpfs would hide it
-        args += ["--tmpfs", "/tmp"]
+        # virtual environment or a checkout there), and a later tmpfs would hide it. Sized: an
+        # unsized tmpfs may take half the host's memory.
+        args += ["--perms", "1777", *self._size(self.limits.tmp_bytes), "--tmpfs", "/tmp"]
         made: set[str] = {"/", "/tmp"}
 
         def parents(path: str) -> list[str]:
@@ -340,9 +393,15 @@ class Sandbox:
         for p in self.hide:
             args += ["--tmpfs", str(p), "--remount-ro", str(p)]
         args += ["--proc", "/proc", "--dev", "/dev"]
-        box = str(self.box)
-        args += [*parents(box), "--bind", box, box, "--chdir", box]
+        comm, work = str(self.comm), str(self.work)
+        args += [*parents(comm), "--bind", comm, comm]
+        args += [*parents(work), *self._size(self.limits.box_bytes), "--tmpfs", work]
+        args += ["--chdir", work]
         return args
+
+    @staticmethod
+    def _size(n: int | None) -> list[str]:
+        return [] if n is None else ["--size", str(int(n))]
 
     def command(self, argv: list[str]) -> list[str]:
         """The command line that runs ``argv`` in this sandbox (or, without bwrap, limited)."""
@@ -351,20 +410,23 @@ class Sandbox:
             "uid": self.uid if self.use_bwrap else None,
             # bwrap's --die-with-parent does this for a sandbox
             "die_with_parent": not self.use_bwrap and sys.platform.startswith("linux"),
-            "cwd": str(self.box),
+            "cwd": str(self.work),
             "env": self.environment(),
-            "mkdirs": [
+            "mkdirs": [str(self.work)]
+            + [
                 self.environment()[k]
                 for k in ("HOME", "TMPDIR", "MPLCONFIGDIR", "IPYTHONDIR", "XDG_CACHE_HOME")
             ],
         }
         launcher = [sys.executable, "-I", "-S", "-c", _LAUNCHER, json.dumps(cfg), "--", *argv]
-        if not self.use_bwrap:
-            return launcher
-        bwrap = shutil.which("bwrap")
-        if bwrap is None:
-            raise RuntimeError("bwrap is not installed")
-        return [*self._bwrap_args(bwrap), "--", *launcher]
+        if self.use_bwrap:
+            bwrap = shutil.which("bwrap")
+            if bwrap is None:
+                raise RuntimeError("bwrap is not installed")
+            launcher = [*self._bwrap_args(bwrap), "--", *launcher]
+        if self.cgroup is not None:
+            launcher = self.cgroup.wrap(launcher)
+        return launcher
 
 
 # Runs first inside the sandbox (trusted code, before any student code): limits, user, exec.
@@ -426,6 +488,7 @@ def _probe() -> Availability:
             "except OSError:\n"
             "    pass\n"
             "open('probe.txt', 'w').write('ok')\n"
+            "print('sandbox-probe-' + open('probe.txt').read())\n"
         )
         try:
             out = subprocess.run(
@@ -437,7 +500,9 @@ def _probe() -> Availability:
             )
         except (OSError, subprocess.TimeoutExpired) as err:
             return Availability(False, f"bwrap could not be run: {err}", bwrap)
-        if out.returncode != 0 or not (box / "probe.txt").exists():
+        finally:
+            sb.release()
+        if out.returncode != 0 or "sandbox-probe-ok" not in out.stdout:
             tail = (out.stderr or out.stdout or "").strip().splitlines()
             why = tail[-1] if tail else f"exit status {out.returncode}"
             return Availability(False, f"bwrap is installed but fails here: {why}", bwrap)
@@ -560,6 +625,44 @@ def _lowest_priority(root_pid: int) -> None:
         stack += children.get(pid, [])
 
 
+class OutputSink:
+    """A pipe for a sandboxed process's stdout and stderr that keeps at most ``limit`` bytes
+    of it in ``path`` on the host (the rest is read and dropped, so the writer never blocks)."""
+
+    def __init__(self, path: Path, limit: int = OUTPUT_BYTES):
+        import threading
+
+        self.read_fd, self.write_fd = os.pipe()
+        self.path, self.limit = Path(path), limit
+        self._thread = threading.Thread(target=self._run, daemon=True, name="ddg-output-sink")
+        self._thread.start()
+
+    def _run(self) -> None:
+        kept = 0
+        with open(self.path, "ab") as fh:
+            while True:
+                try:
+                    chunk = os.read(self.read_fd, 1 << 16)
+                except OSError:
+                    break
+                if not chunk:
+                    break
+                if kept < self.limit:
+                    piece = chunk[: self.limit - kept]
+                    fh.write(piece)
+                    fh.flush()
+                    kept += len(piece)
+                    if kept >= self.limit:
+                        fh.write(b"\n[... more output dropped by the grader ...]\n")
+        with contextlib.suppress(OSError):
+            os.close(self.read_fd)
+
+    def close_writer(self) -> None:
+        """Close the grader's copy of the write end (after the process has started)."""
+        with contextlib.suppress(OSError):
+            os.close(self.write_fd)
+
+
 class StrayWatch:
     """A thread that keeps a sandbox to at most ``max_strays`` processes besides its main one.
 
@@ -570,13 +673,22 @@ class StrayWatch:
     """
 
     def __init__(
-        self, root_pid: int, *, nested: bool = True, max_strays: int = 8, interval: float = 0.2
+        self,
+        root_pid: int,
+        *,
+        nested: bool = True,
+        max_strays: int = 8,
+        interval: float = 0.2,
+        sandbox: Sandbox | None = None,
+        on_kill=None,
     ):
         import threading
 
         self.root_pid, self.nested = root_pid, nested
         self.max_strays, self.interval = max_strays, interval
+        self.sandbox, self.on_kill = sandbox, on_kill
         self.killed = 0
+        self.why: str | None = None
         self._stop = threading.Event()
         self._thread = threading.Thread(target=self._run, daemon=True, name="ddg-stray-watch")
 
@@ -594,6 +706,16 @@ class StrayWatch:
                 if n and not self.killed:
                     _lowest_priority(self.root_pid)
                 self.killed += n
+                if self.sandbox is not None and self.sandbox.comm_bytes() > COMM_BYTES:
+                    self.why = (
+                        "the sandbox was stopped: it wrote more than "
+                        f"{COMM_BYTES // _MiB} MiB into the folder it shares with the grader"
+                    )
+                    if self.on_kill is not None:
+                        self.on_kill(self.why)
+                    with contextlib.suppress(ProcessLookupError, PermissionError):
+                        os.kill(self.root_pid, signal.SIGKILL)
+                    return
             except Exception:  # a process table read mid-change: try again next time
                 continue
 

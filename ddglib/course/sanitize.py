@@ -134,9 +134,12 @@ def safe_image(data) -> str | None:
 
 def markdown_html(text: str) -> str:
     """Markdown (with ``$...$`` math left for MathJax) rendered and sanitized."""
-    from nbconvert.filters.markdown_mistune import markdown2html_mistune
+    from nbconvert.filters.markdown_mistune import IPythonRenderer, MarkdownWithMath
 
-    return clean_fragment(markdown2html_mistune(str(text)))
+    renderer = IPythonRenderer(
+        escape=False, allow_harmful_protocols=False, exclude_anchor_links=True
+    )
+    return clean_fragment(MarkdownWithMath(renderer=renderer).render(str(text)))
 
 
 _SAFE_LINK_PREFIXES = ("http://", "https://", "mailto:", "attachment:", "#")
