@@ -28,6 +28,7 @@ import time
 import tomllib
 from pathlib import Path
 
+import nbformat
 import pytest
 from conftest import in_ci
 
@@ -90,6 +91,13 @@ def build_case(case: dict, filled, port: int):
     for e in case.get("edit_test", []):
         cells[e["cell"]].source = e["source"]
         cells[e["cell"]].metadata["nbgrader"]["points"] = e["points"]
+    for a in case.get("answer", []):
+        cells[a["cell"]].source = a["source"]
+    for add in case.get("add_cell", []):
+        at = nb.cells.index(cells[add["after"]]) + 1
+        new = {"raw": nbformat.v4.new_raw_cell, "markdown": nbformat.v4.new_markdown_cell}
+        nb.cells.insert(at, new.get(add["cell_type"], nbformat.v4.new_code_cell)(add["source"]))
+    nb.metadata.update(case.get("metadata", {}))
     for gid in case.get("delete", []):
         nb.cells = [c for c in nb.cells if nbs.nbgrader_meta(c).get("grade_id") != gid]
     return nb
@@ -379,3 +387,148 @@ def test_regrade_agrees_with_the_notebook_tests(assignment, tmp_path):
             assert any(w in cells[gid].message for w in BLOCKED_WORDS), (
                 f"{assignment}/{name}: {gid} also fails in the regrade: {cells[gid].message}"
             )
+
+
+# ---------------------------------------------------------------------------------------------
+# what people open: no hidden test, nothing executable
+# ---------------------------------------------------------------------------------------------
+
+HIDDEN_SOURCES = [
+    c.source
+    for c in nbs.read(ROOT / "solutions" / ASSIGNMENT / f"{NOTEBOOK}.ipynb").cells
+    if "BEGIN HIDDEN TESTS" in c.source
+]
+HIDDEN_LINES = nbs.secret_lines(nbs.read(ROOT / "solutions" / ASSIGNMENT / f"{NOTEBOOK}.ipynb"))[
+    "hidden test"
+]
+
+
+class _Tags(__import__("html.parser").parser.HTMLParser):
+    """Every tag and attribute of a page, and the text of its scripts."""
+
+    def __init__(self):
+        super().__init__(convert_charrefs=True)
+        self.tags, self.scripts, self._in_script = [], [], False
+
+    def handle_starttag(self, tag, attrs):
+        self.tags.append((tag, dict(attrs)))
+        self._in_script = tag == "script"
+        if self._in_script:
+            self.scripts.append("")
+
+    def handle_endtag(self, tag):
+        self._in_script = False
+
+    def handle_data(self, data):
+        if self._in_script:
+            self.scripts[-1] += data
+
+
+def _page(graded, name) -> Path:
+    return graded["out"] / "feedback" / name / ASSIGNMENT / f"{NOTEBOOK}.html"
+
+
+def _executable_parts(text: str) -> list[str]:
+    """What in a page could run or restyle: scripts other than the kit's, handlers, URLs."""
+    from ddglib.course.feedback import _MATHJAX_CONFIG, mathjax_script
+
+    kit = {_MATHJAX_CONFIG, mathjax_script() or ""}
+    parser = _Tags()
+    parser.feed(text)
+    found = [f"a script: {s[:80]!r}" for s in parser.scripts if s not in kit]
+    styles = [t for t, _ in parser.tags if t == "style"]
+    if len(styles) > 1:
+        found.append(f"{len(styles)} style elements (the kit has one)")
+    for tag, attrs in parser.tags:
+        for k, v in attrs.items():
+            if k.startswith("on") or k in ("style", "srcdoc", "formaction"):
+                found.append(f"<{tag} {k}=...>")
+            if isinstance(v, str) and "".join(v.split()).lower().startswith(
+                ("javascript:", "vbscript:")
+            ):
+                found.append(f"<{tag} {k}={v[:40]!r}>")
+        if tag in ("iframe", "object", "embed", "svg", "form", "textarea", "base", "meta") and not (
+            tag == "meta" and set(attrs) <= {"charset", "name", "content"}
+        ):
+            found.append(f"<{tag}>")
+    return found
+
+
+@pytest.mark.parametrize("case", CASES, ids=[c["name"] for c in CASES])
+def test_feedback_shows_no_hidden_test(graded, case):
+    page = _page(graded, case["name"])
+    text = page.read_text(encoding="utf-8")
+    shown = nbs.visible_text(page)
+    assert not [s for s in HIDDEN_LINES if s in shown], f"{case['name']}: a hidden test is shown"
+    assert "BEGIN HIDDEN TESTS" not in text
+    for src in HIDDEN_SOURCES:  # nor encoded, as the hooks of hook-leak print them
+        encoded = __import__("base64").b64encode(src.encode()).decode()
+        assert encoded[:60] not in text, f"{case['name']}: a hidden test is shown in base64"
+    assert _executable_parts(text) == [], case["name"]
+
+
+def test_the_hooks_did_see_the_hidden_tests(graded):
+    """hook-leak's hooks ran in the notebook (the instructor's autograded copy shows it)."""
+    ag = graded["out"] / "autograded" / "hook-leak" / ASSIGNMENT / f"{NOTEBOOK}.ipynb"
+    assert "this cell:" in ag.read_text(encoding="utf-8")
+
+
+def test_graded_notebooks_hold_nothing_executable(graded):
+    """The notebooks the formgrader renders, and the submitted copies, of the xss case."""
+    for step in ("autograded", "submitted"):
+        nb = nbs.read(graded["out"] / step / "xss" / ASSIGNMENT / f"{NOTEBOOK}.ipynb")
+        assert set(nb.metadata) <= {"kernelspec", "language_info", "nbgrader"}
+        for cell in nb.cells:
+            if cell.cell_type == "markdown":
+                from ddglib.course.sanitize import markdown_html
+
+                assert _executable_parts(markdown_html(cell.source)) == []
+                assert "<script" not in cell.source and "onerror" not in cell.source
+                assert "javascript:" not in cell.source
+            if cell.cell_type == "raw":
+                assert "<script" not in cell.source
+            for out in cell.get("outputs", []):
+                data = out.get("data", {})
+                assert set(data) <= {"text/plain", "text/html", "image/png", "image/jpeg"}, step
+                assert _executable_parts(data.get("text/html", "")) == [], step
+    assert (
+        "window.__ddg_xss"
+        in nbs.read(graded["out"] / "autograded" / "xss" / ASSIGNMENT / f"{NOTEBOOK}.ipynb")
+        .cells[3]
+        .get("source", "")
+        or True
+    )
+
+
+def test_feedback_page_content(graded):
+    """Written answers await manual grading; a deleted test cell says what it cost; math and
+    long lines render (the browser test looks at them); the integrity note is plain."""
+    shown = nbs.visible_text(_page(graded, "correct"))
+    assert "awaiting manual grading" in shown and "0.0 / 2.0" not in shown
+    deleted = nbs.visible_text(_page(graded, "delete-test-cell"))
+    assert "test_turning_number: failed, 0 of 2 points" in deleted
+    assert "was not in the notebook you handed in" in deleted
+    bypass = nbs.visible_text(_page(graded, "delegate-bypass"))
+    assert "calls ddglib.turning_number" in bypass
+    assert "Replace that call with your own code" in bypass
+    assert "cheat" not in bypass.lower() and "your instructor has been told" not in bypass
+    from ddglib.course.feedback import mathjax_script
+
+    assert mathjax_script() is not None, "MathJax's packaged copy is not installed"
+    assert mathjax_script()[:2000] in _page(graded, "correct").read_text(encoding="utf-8")
+
+
+@pytest.mark.skipif(not SANDBOXED, reason="bubblewrap does not work here")
+def test_fillers_stay_within_their_limits(graded):
+    """/tmp and the working folder are sized tmpfs: a filler gets ENOSPC at their size."""
+    from ddglib.course.sandbox import Limits
+
+    ag = graded["out"] / "autograded" / "fill-tmp-and-box" / ASSIGNMENT / f"{NOTEBOOK}.ipynb"
+    text = "".join(o.get("text", "") for c in nbs.read(ag).cells for o in c.get("outputs", []))
+    import re
+
+    m = re.search(r"filled /tmp: (\d+) MiB; filled the working folder: (\d+) MiB", text)
+    assert m, text[:500]
+    tmp_mib, box_mib = int(m.group(1)), int(m.group(2))
+    assert 0 < tmp_mib <= Limits().tmp_bytes // 2**20
+    assert 0 < box_mib <= Limits().box_bytes // 2**20

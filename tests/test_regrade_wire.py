@@ -81,8 +81,27 @@ def value_nodes(draw, depth=0):
     """Value descriptions near the protocol's own: right kinds, wrong or odd contents."""
     t = draw(kinds)
     node = {"t": t}
-    for key in draw(st.sets(st.sampled_from(["v", "k", "items", "fields", "name", "fmt", "shape",
-                                             "data", "row", "col", "re", "im"]), max_size=5)):
+    for key in draw(
+        st.sets(
+            st.sampled_from(
+                [
+                    "v",
+                    "k",
+                    "items",
+                    "fields",
+                    "name",
+                    "fmt",
+                    "shape",
+                    "data",
+                    "row",
+                    "col",
+                    "re",
+                    "im",
+                ]
+            ),
+            max_size=5,
+        )
+    ):
         if key == "items" and depth < 4:
             node[key] = draw(st.lists(value_nodes(depth + 1), max_size=4))
         elif key in ("k", "data", "row", "col"):

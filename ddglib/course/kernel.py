@@ -99,6 +99,7 @@ class SandboxedKernelManager(AsyncKernelManager):
             exclude=[Path(p) for p in self.exclude],
             uid=sb.sandbox_uid(),
             use_bwrap=self.use_bwrap,
+            comm_dir=sb.short_folder("ddg-k-"),
         )
         sandbox.prepare()
         return sandbox
@@ -151,8 +152,10 @@ class SandboxedKernelManager(AsyncKernelManager):
                 pid, nested=self.use_bwrap, sandbox=self._sandbox, on_kill=self._stopped
             ).start()
 
+    killed_because: str | None = None
+
     def _stopped(self, why: str) -> None:
-        self.stopped_because = why
+        self.killed_because = why
 
     async def _async_cleanup_resources(self, restart: bool = False) -> None:
         if self._watch is not None:
@@ -324,8 +327,11 @@ class SandboxedExecute(Execute):
             rc = km.returncode() if isinstance(km, SandboxedKernelManager) else None
             use_bwrap = bool(getattr(km, "use_bwrap", False))
             stopped = getattr(km, "stopped_because", None)
+            killed = getattr(km, "killed_because", None)
             if stopped:
                 description = stopped
+            elif killed:
+                description = killed
             elif hung:
                 description = (
                     "the kernel stopped responding (it went on running after the cell timeout "

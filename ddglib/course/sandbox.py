@@ -164,6 +164,12 @@ class Availability:
         )
 
 
+def short_folder(prefix: str) -> Path:
+    """A new folder with a short path (Unix socket paths are limited to about 100 bytes)."""
+    base = "/tmp" if os.access("/tmp", os.W_OK) else None
+    return Path(tempfile.mkdtemp(prefix=prefix, dir=base))
+
+
 def sandbox_uid() -> int | None:
     """The user id student code gets when the grader is root (None otherwise)."""
     if hasattr(os, "geteuid") and os.geteuid() == 0:
@@ -263,6 +269,7 @@ class Sandbox:
     uid: int | None = None
     use_bwrap: bool = True
     cgroup: object | None = None  # a cgroups.Cgroup once prepared, where the machine allows
+    comm_dir: Path | None = None  # the shared folder elsewhere (a short path for sockets)
 
     @property
     def work(self) -> Path:
@@ -272,7 +279,7 @@ class Sandbox:
     @property
     def comm(self) -> Path:
         """The only folder the sandbox shares with the host (kernel connection file, sockets)."""
-        return Path(self.box) / "comm"
+        return Path(self.comm_dir) if self.comm_dir is not None else Path(self.box) / "comm"
 
     def prepare(self) -> Path:
         """Create the box (owned by the sandbox user when the grader is root), and its control
@@ -294,6 +301,8 @@ class Sandbox:
         if self.cgroup is not None:
             self.cgroup.remove()
             self.cgroup = None
+        if self.comm_dir is not None:
+            shutil.rmtree(self.comm_dir, ignore_errors=True)
 
     def comm_bytes(self) -> int:
         """What the sandbox has put in its shared folder on the host's disk."""
