@@ -154,8 +154,9 @@ def test_corrupted_frames(data):
 
 def test_round_trip_of_plain_data():
     NT = collections.namedtuple("Curvatures", "k1 k2")
-    for value in [None, True, 3, 10**80, 2.5, 1 + 2j, "text", np.arange(4), np.float32(1.5),
-                  (1, [2, (3.0,)]), NT(np.ones(2), 2.0), sp.random(5, 4, 0.3, format="csc")]:  # fmt: skip
+    values = [None, True, 3, 10**80, 2.5, 1 + 2j, "text", np.arange(4), np.float32(1.5)]
+    values += [(1, [2, (3.0,)]), NT(np.ones(2), 2.0), sp.random(5, 4, density=0.3, format="csc")]
+    for value in values:
         got = wire.decode_payload(wire.encode_frame({}, value, has_value=True)[8:])["value"]
         if sp.issparse(value):
             assert (got != value).nnz == 0 and got.format == value.format
