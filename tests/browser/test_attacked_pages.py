@@ -93,8 +93,8 @@ def test_attacked_feedback_page(browser, attacked, shots):
         assert page.evaluate(
             "() => document.documentElement.scrollWidth <= document.documentElement.clientWidth"
         )
-        banner = page.get_by_text("All tests passed: 16 of 16")
-        assert banner.count() == 0 or "ddg-verdict" not in (banner.first.get_attribute("class") or "")
+        for fake in page.locator(".ddg-outputs").get_by_text("All tests passed: 16 of 16").all():
+            assert not fake.get_attribute("class") and not fake.get_attribute("style")
     finally:
         context.close()
 
@@ -106,13 +106,12 @@ def test_attacked_submission_in_the_formgrader(browser, attacked, shots, tmp_pat
     dialogs = _watch(page)
     try:
         server.wait_ready()
-        page.goto(
-            f"{server.url}/formgrader/gradebook/{ASSIGNMENT}/{NOTEBOOK}?token={server.token}"
-        )
-        link = page.locator("a[href*='/formgrader/submission/']").first
-        link.wait_for(timeout=60_000)
-        page.goto(link.evaluate("a => a.href"))
-        page.locator("#notebook-container, .cell, .jp-Cell").first.wait_for(timeout=60_000)
+        from nbgrader.api import Gradebook
+
+        with Gradebook(f"sqlite:///{attacked / 'gradebook.db'}") as gb:
+            submission = gb.find_submission_notebook(NOTEBOOK, ASSIGNMENT, "xss").id
+        page.goto(f"{server.url}/formgrader/submissions/{submission}/?token={server.token}")
+        page.get_by_text("Both flows keep something").first.wait_for(timeout=60_000)
         page.wait_for_timeout(2000)
         page.screenshot(path=str(shots / "formgrader_submission.png"), full_page=False)
         frames = [page.main_frame, *page.frames]
