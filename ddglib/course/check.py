@@ -16,9 +16,10 @@ For each assignment:
     each typical wrong submission of ``tests/submissions/<assignment>.toml`` scores strictly
     between zero and full and loses its points exactly on the test cells the file names.
 ``feedback``
-    no feedback page shows hidden test code, no test cell shows a value (nbgrader would read a
-    number left as a test cell's output as partial credit), and where a wrong submission's
-    entry names ``error_image`` cells, its feedback page shows the error on the mesh there.
+    the kit's feedback pages (:func:`ddglib.course.feedback.publish_feedback`) show no hidden
+    test code, no test cell shows a value (nbgrader would read a number left as a test cell's
+    output as partial credit), and where a wrong submission's entry names ``error_image``
+    cells, the integrity regrade draws the error on the mesh and its feedback page shows it.
 
 All submissions of one assignment are autograded in one nbgrader run (one student id each) in a
 temporary course; assignments run in parallel on ``workers`` processes.
@@ -54,31 +55,49 @@ class CheckResult:
         return head + "".join(f"\n      - {d}" for d in self.details)
 
 
-def _missing_error_images(autograded: Path, feedback: Path, grade_ids: list[str]) -> list[str]:
-    """The cells of ``grade_ids`` that failed without an error image in the feedback page."""
+def _missing_error_images(combined, feedback: Path, grade_ids: list[str]) -> list[str]:
+    """The cells of ``grade_ids`` that failed without an error image in the feedback page.
+
+    The images are the integrity regrade's (drawn by the grading process from the student's
+    results); the feedback never shows pictures the student's kernel made in a test cell."""
     pages = " ".join(p.read_text(encoding="utf-8") for p in feedback.glob("*.html"))
-    images = {}
-    for path in sorted(autograded.glob("*.ipynb")):
-        for cell in nbs.graded_cells(nbs.read(path)):
-            gid = nbs.nbgrader_meta(cell).get("grade_id")
-            outputs = cell.get("outputs", [])
-            failed = any(o.get("output_type") == "error" for o in outputs)
-            pngs = [
-                "".join(o["data"]["image/png"].split())
-                for o in outputs
-                if "image/png" in o.get("data", {})
-            ]
-            images[gid] = (failed, pngs)
+    verdicts = {c.grade_id: c for c in combined.cells}
     problems = []
     for gid in grade_ids:
-        failed, pngs = images.get(gid, (False, []))
-        if not failed:
-            problems.append(f"{gid} did not fail, so it shows no error image")
-        elif not pngs:
+        v = verdicts.get(gid)
+        if v is None or v.regrade_status != "fail":
+            problems.append(f"{gid} did not fail in the regrade, so it shows no error image")
+        elif not v.images:
             problems.append(f"{gid} failed without an image of the error on the mesh")
-        elif not any(png[:200] in pages for png in pngs):
+        elif not any(png[:200] in pages for png in v.images):
             problems.append(f"the feedback page does not show {gid}'s error image")
     return problems
+
+
+def _regrade_for_feedback(course: Course, assignment: str, course_dir: Path, sid: str, scores):
+    """Regrade one autograded submission of the check's course and write its verdicts."""
+    from . import integrity
+    from . import regrade as rg
+    from . import sandbox as sb
+    from .feedback import write_verdicts
+
+    plan = rg.load_plan(course.source / assignment, assignment)
+    files = rg.prepare_worker_files(plan, course_dir / "regrade-files" / sid)
+    submitted = course_dir / "submitted" / sid / assignment
+    books = {p.stem: p for p in submitted.glob("*.ipynb")}
+    result = rg.regrade(
+        plan,
+        files,
+        books,
+        course_dir / "regrade" / sid,
+        use_bwrap=sb.availability().sandboxed,
+        exclude=[course.root],
+    )
+    auto_max = {(t.notebook, t.grade_id): t.points for t in plan.test_cells}
+    nb_scores = {(c.notebook, c.grade_id): c.score for c in scores if c.kind == "auto"}
+    combined = integrity.combine(auto_max, nb_scores, result)
+    write_verdicts(course_dir / "autograded" / sid / assignment, combined)
+    return combined
 
 
 def _scan_for_secrets(folder: Path, secrets: dict[str, set[str]]) -> list[str]:
@@ -187,7 +206,9 @@ def check_assignment(course: Course, assignment: str, workdir: Path) -> list[Che
     for sid, books in subs.items():
         for name, nb in books.items():
             nbs.write(nb, course_dir / "submitted" / sid / assignment / f"{name}.ipynb")
-    run = glue.run_isolated(course_dir, assignment, time_limit=max(600.0, 120.0 * len(subs)))
+    run = glue.run_isolated(
+        course_dir, assignment, time_limit=max(600.0, 120.0 * len(subs)), make_feedback=False
+    )
     (workdir / "grading.log").write_text(run.log, encoding="utf-8")
     scores = glue.read_scores(course_dir / "gradebook.db", assignment, list(subs))
     auto_max = {}
@@ -299,33 +320,36 @@ def check_assignment(course: Course, assignment: str, workdir: Path) -> list[Che
         start,
     )
 
-    # feedback: no hidden tests
+    # feedback: no hidden tests, error images from the regrade
+    from .feedback import publish_feedback
+
     start = time.monotonic()
     problems = []
-    if not run.feedback_ok:
-        problems.append(
-            "nbgrader generate_feedback failed: " + (glue_error(run.log) or "see grading.log")
-        )
     fb_secrets = {"hidden test": secrets["hidden test"]}
+    with_images = {f"mistake-{m.name}": m for m in mistakes if m.error_image}
     for sid in subs:
-        fb = course_dir / "feedback" / sid / assignment
-        if sid != "solution" and not any(fb.glob("*.html")):
-            if autograded_ok(sid):
-                problems.append(f"no feedback page for {sid}")
-            continue
-        if sid == "solution":
+        if sid == "solution" or not autograded_ok(sid):
             continue  # the solution notebook itself holds the hidden tests; it is no student's
-        problems += [f"{sid}: {p}" for p in _scan_for_secrets(fb, fb_secrets)]
-    for m in mistakes:
-        sid = f"mistake-{m.name}"
-        if m.error_image and autograded_ok(sid):
-            problems += [
-                f"{m.name}: {p}"
-                for p in _missing_error_images(
-                    course_dir / "autograded" / sid / assignment,
-                    course_dir / "feedback" / sid / assignment,
-                    m.error_image,
+        combined = None
+        try:
+            if sid in with_images:
+                combined = _regrade_for_feedback(
+                    course, assignment, course_dir, sid, scores.get(sid, [])
                 )
+            notes = publish_feedback(course_dir, assignment, sid, sorted(secrets["hidden test"]))
+        except Exception as err:  # a proof that cannot run is a failed proof, with the reason
+            problems.append(f"{sid}: feedback could not be made ({type(err).__name__}: {err})")
+            continue
+        problems += [f"{sid}: {n}" for n in notes]
+        fb = course_dir / "feedback" / sid / assignment
+        if not any(fb.glob("*.html")):
+            problems.append(f"no feedback page for {sid}")
+            continue
+        problems += [f"{sid}: {p}" for p in _scan_for_secrets(fb, fb_secrets)]
+        if combined is not None:
+            m = with_images[sid]
+            problems += [
+                f"{m.name}: {p}" for p in _missing_error_images(combined, fb, m.error_image)
             ]
     add("feedback (no hidden test code in what students receive)", problems, start)
 
