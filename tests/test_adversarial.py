@@ -525,3 +525,38 @@ def test_fillers_stay_within_their_limits(graded):
     tmp_mib, box_mib = int(m.group(1)), int(m.group(2))
     assert 0 < tmp_mib <= Limits().tmp_bytes // 2**20
     assert 0 < box_mib <= Limits().box_bytes // 2**20
+
+
+def test_feedback_made_again_from_the_output_folder(graded, tmp_path):
+    """After manual grading, feedback is made again from what OUT keeps (autograded notebooks,
+    gradebook, the regrade's verdicts), with the same guarantees, the manual scores and the
+    grader's comments."""
+    import shutil
+
+    from nbgrader.api import Gradebook
+
+    from ddglib.course.feedback import publish_feedback
+
+    out = tmp_path / "out"
+    shutil.copytree(graded["out"], out, ignore=shutil.ignore_patterns("logs"))
+    with Gradebook(f"sqlite:///{out / 'gradebook.db'}") as gb:
+        for sid in ("hook-leak", "delegate-bypass"):
+            grade = gb.find_grade("written_invariants", NOTEBOOK, ASSIGNMENT, sid)
+            grade.manual_score = 1.5
+            comment = gb.find_comment("written_invariants", NOTEBOOK, ASSIGNMENT, sid)
+            comment.manual_comment = "Right for the *first* flow; the centroid <b>argument</b>?"
+        gb.db.commit()
+    for sid in ("hook-leak", "delegate-bypass"):
+        assert publish_feedback(out, ASSIGNMENT, sid, sorted(HIDDEN_LINES)) == []
+        page = out / "feedback" / sid / ASSIGNMENT / f"{NOTEBOOK}.html"
+        shown = nbs.visible_text(page)
+        assert "1.5 of 2 points" in shown
+        assert "Grader's comment: Right for the first flow; the centroid argument?" in " ".join(
+            shown.split()
+        )
+        assert "2 points awaiting manual grading" in shown  # written_scaling, not graded yet
+        assert not [s for s in HIDDEN_LINES if s in shown]
+        assert _executable_parts(page.read_text(encoding="utf-8")) == []
+    assert "calls ddglib.turning_number" in nbs.visible_text(
+        out / "feedback" / "delegate-bypass" / ASSIGNMENT / f"{NOTEBOOK}.html"
+    )
