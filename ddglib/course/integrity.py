@@ -212,25 +212,27 @@ def apply_to_gradebook(db: Path, assignment: str, student: str, combined: Combin
 
 
 def _note_for(c: CellVerdict) -> str | None:
+    """The note added under a test cell of the autograded notebook (what the formgrader shows)."""
     pts = f"{c.score:g} of {c.max_score:g} points"
     if c.source == "regrade":
         verdict = "passed" if c.regrade_status == "pass" else f"failed: {c.message}"
         return (
-            "Integrity regrade: this cell did not run in your notebook; its tests ran on your "
-            f"functions in a fresh process and {verdict} ({pts})."
+            "Integrity regrade: this cell did not run in the notebook; its tests ran on the "
+            f"student's functions in a fresh process and {verdict} ({pts})."
         )
     if c.flag and c.regrade_score is not None and c.notebook_score is not None:
         if c.regrade_score < c.notebook_score:
             return (
-                "Integrity regrade: these tests passed in your notebook but failed when your "
-                f"functions ran in a fresh, clean process: {c.message} This cell scores {pts}; "
-                "your instructor has been told."
+                "Integrity regrade: these tests passed in the notebook but failed when the "
+                f"student's functions ran on their own in a fresh process: {c.message} The cell "
+                f"scores the lower result, {pts}."
             )
         return (
-            "Integrity regrade: these tests pass when your functions run in a fresh process, "
-            f"but failed in your notebook. This cell scores {pts} (the lower score); your "
-            "instructor has been told and may review it."
+            "Integrity regrade: these tests passed when the student's functions ran in a fresh "
+            f"process but failed in the notebook. The cell scores the lower result, {pts}."
         )
+    if c.review:
+        return f"Integrity regrade: needs review ({c.review}); nbgrader's score stands ({pts})."
     return None
 
 
