@@ -279,6 +279,7 @@ def grade_student(job: StudentJob) -> StudentResult:
         )
     (course_dir / "grading-output.log").write_text(run.log, encoding="utf-8")
     regraded = regrading.result(job.time_limit + 120) if regrading is not None else None
+    _sanitize_notebooks(course_dir, template, job)  # before anything is copied out
     scores = glue.read_scores(course_dir / "gradebook.db", job.assignment, [job.student_id])
     autograded = course_dir / "autograded" / job.student_id / job.assignment
     graded = (in_process or not run.timed_out) and job.student_id in scores and autograded.is_dir()
@@ -314,7 +315,6 @@ def grade_student(job: StudentJob) -> StudentResult:
     for path in sorted(autograded.glob("*.ipynb")):
         integrity.annotate_notebook(path, combined)
     write_verdicts(autograded, combined)
-    _sanitize_notebooks(course_dir, template, job)
     parts = []
     for nb_name, d in deaths.items():
         where = d.get("grade_id") or f"cell {d.get('cell_index')}"
