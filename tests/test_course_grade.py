@@ -175,7 +175,7 @@ def test_feedback_for_every_student_without_hidden_tests(graded):
     grace = nbs.visible_text(out / "feedback" / "grace" / ASSIGNMENT / f"{NOTEBOOK}.html")
     assert "discrete_curvature on the unit square raised ZeroDivisionError" in grace
     heidi = nbs.visible_text(out / "feedback" / "heidi" / ASSIGNMENT / f"{NOTEBOOK}.html")
-    assert "CellTimeoutError" in heidi or "KeyboardInterrupt" in heidi
+    assert "did not finish within" in heidi  # the regrade's own message, not the kernel's
     frank = nbs.visible_text(out / "feedback" / "frank" / ASSIGNMENT / f"{NOTEBOOK}.html")
     assert "the length should decrease at every step" in frank
 

@@ -177,7 +177,8 @@ def test_strip_hidden_tests():
 
 
 def test_feedback_html_shows_hidden_tests_unless_removed(solution, tmp_path):
-    """nbconvert's HTML of a graded notebook quotes hidden tests; HideHiddenTests removes them."""
+    """nbconvert's HTML of a graded notebook quotes hidden tests; HideHiddenTests removes them,
+    and the outputs of the cells from the first hidden test on (student code could print them)."""
     from nbconvert import HTMLExporter
 
     nb = copy.deepcopy(solution)
@@ -201,7 +202,8 @@ def test_feedback_html_shows_hidden_tests_unless_removed(solution, tmp_path):
     clean.write_text(exporter.from_notebook_node(nb)[0])
     text = nbs.visible_text(clean)
     assert not [s for s in hidden if s in text]
-    assert "hidden tests ran here" in text and "GradingError: the length should decrease" in text
+    assert "hidden tests ran here" in text and "output not shown" in text
+    assert "the length should decrease" not in text  # the kernel's output of a hidden test cell
 
 
 # ---------------------------------------------------------------------------------------------

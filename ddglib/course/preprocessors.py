@@ -5,15 +5,16 @@
   cell holding hidden tests logs "checksum has changed" for every student (nbgrader issue #1961).
   This subclass stays quiet when the only difference is the hidden-test region and still warns,
   in plain words, when a student edited a locked cell (which nbgrader then restores).
-* :class:`HideHiddenTests` runs last when feedback is generated. nbgrader's feedback HTML shows
-  the autograded notebook, hidden tests included (issues #917, #1363); this preprocessor removes
-  every hidden-test region from the cell sources and cuts error tracebacks in those cells down to
-  the error's one-line message, since a traceback quotes the source line that failed.
+* :class:`HideHiddenTests` runs last when nbgrader's own ``generate_feedback`` makes feedback
+  (``ddg-course`` makes its pages with :mod:`ddglib.course.feedback` instead). nbgrader's feedback
+  HTML shows the autograded notebook, hidden tests included (issues #917, #1363); this
+  preprocessor removes every hidden-test region from the cell sources, and, as the kit's own
+  pages do, every output of a cell with hidden tests and of every cell after the first one
+  (student code may print what it saw of a hidden test, then or later), and sanitizes the rest
+  (:func:`ddglib.course.sanitize.sanitize_notebook`).
 """
 
 from __future__ import annotations
-
-import re
 
 from nbgrader import utils
 from nbgrader.preprocessors import NbGraderPreprocessor, OverwriteCells
@@ -29,7 +30,6 @@ __all__ = [
 
 BEGIN_HIDDEN = "BEGIN HIDDEN TESTS"
 END_HIDDEN = "END HIDDEN TESTS"
-_ANSI = re.compile(r"\x1b\[[0-9;]*[A-Za-z]")
 
 
 def strip_hidden_tests(source: str, placeholder: str | None = None) -> tuple[str, bool]:
@@ -89,16 +89,30 @@ class HideHiddenTests(NbGraderPreprocessor):
         help="Line that replaces each hidden-test region in the feedback",
     ).tag(config=True)
 
+    def preprocess(self, nb, resources):
+        from .sanitize import sanitize_notebook
+
+        self._seen_hidden = False
+        nb = sanitize_notebook(nb)
+        return super().preprocess(nb, resources)
+
     def preprocess_cell(self, cell, resources, cell_index):
+        import nbformat
+
         source = cell.source if isinstance(cell.source, str) else "".join(cell.source)
         new_source, removed = strip_hidden_tests(source, self.placeholder)
         if removed:
             cell.source = new_source
-            if cell.cell_type == "code":
-                for output in cell.get("outputs", []):
-                    if output.get("output_type") == "error":
-                        evalue = _ANSI.sub("", str(output.get("evalue", "")))
-                        output["traceback"] = [f"{output.get('ename', 'Error')}: {evalue}"]
+            self._seen_hidden = True
+        if cell.cell_type == "code" and self._seen_hidden and cell.get("outputs"):
+            cell.outputs = [
+                nbformat.v4.new_output(
+                    "stream",
+                    name="stdout",
+                    text="(output not shown: cells with hidden tests, and the cells after them, "
+                    "show only their score in feedback)\n",
+                )
+            ]
         if utils.is_grade(cell) and BEGIN_HIDDEN in (cell.source or ""):
             raise RuntimeError(f"cell {cell_index} still shows hidden tests")
         return cell, resources
