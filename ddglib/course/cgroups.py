@@ -172,12 +172,30 @@ class Cgroup:
                     time.sleep(0.05)
 
 
+@functools.lru_cache(maxsize=1)
+def _remove_stale(sup: Support) -> None:
+    """Delete the empty groups of grading processes that are gone (killed with ``kill -9``)."""
+    for parent in sup.parents:
+        for d in Path(parent).glob("ddg-sandbox-*-*"):
+            pid = d.name.split("-")[2]
+            if not pid.isdigit():
+                continue
+            try:
+                os.kill(int(pid), 0)
+            except ProcessLookupError:
+                with contextlib.suppress(OSError):
+                    d.rmdir()
+            except PermissionError:
+                pass
+
+
 def create(memory_bytes: int | None, processes: int | None, sup: Support | None = None):
     """A new group limited to ``memory_bytes`` (all its processes and tmpfs files together) and
     ``processes``; None where this machine has no usable control groups."""
     sup = sup or support()
     if not sup.available or (memory_bytes is None and processes is None):
         return None
+    _remove_stale(sup)
     name = f"ddg-sandbox-{os.getpid()}-{uuid.uuid4().hex[:8]}"
     dirs: list[Path] = []
     try:

@@ -165,9 +165,26 @@ class Availability:
 
 
 def short_folder(prefix: str) -> Path:
-    """A new folder with a short path (Unix socket paths are limited to about 100 bytes)."""
-    base = "/tmp" if os.access("/tmp", os.W_OK) else None
-    return Path(tempfile.mkdtemp(prefix=prefix, dir=base))
+    """A new folder with a short path (Unix socket paths are limited to about 100 bytes).
+
+    Its name holds this process's id; folders left by a process that is gone (a grading run
+    killed with ``kill -9``) are removed on the way."""
+    base = Path("/tmp") if os.access("/tmp", os.W_OK) else Path(tempfile.gettempdir())
+    for old in base.glob(f"{prefix}*-*"):
+        pid = old.name[len(prefix) :].split("-", 1)[0]
+        if pid.isdigit() and not _alive(int(pid)):
+            shutil.rmtree(old, ignore_errors=True)
+    return Path(tempfile.mkdtemp(prefix=f"{prefix}{os.getpid()}-", dir=str(base)))
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
 
 
 def sandbox_uid() -> int | None:
