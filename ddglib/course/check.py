@@ -96,7 +96,7 @@ def _regrade_for_feedback(course: Course, assignment: str, course_dir: Path, sid
     auto_max = {(t.notebook, t.grade_id): t.points for t in plan.test_cells}
     nb_scores = {(c.notebook, c.grade_id): c.score for c in scores if c.kind == "auto"}
     combined = integrity.combine(auto_max, nb_scores, result)
-    write_verdicts(course_dir / "autograded" / sid / assignment, combined)
+    write_verdicts(course_dir / "autograded" / sid / assignment, combined, sandboxed=False)
     return combined
 
 

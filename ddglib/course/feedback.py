@@ -15,7 +15,9 @@ By construction, a page shows no hidden test:
   hook that prints each cell's source would otherwise publish the hidden tests);
 * every cell that ran after the first hidden test cell shows its source but not its outputs:
   student code could have kept what it saw of a hidden test and shown it later;
-* cells before it keep their outputs (nothing hidden had reached the kernel yet), sanitized.
+* cells before it keep their outputs, sanitized: nothing hidden had reached the kernel yet, as
+  long as it ran in the sandbox (without it, the kernel could read the hidden tests from disk,
+  and no cell shows output).
 
 Then the page is made safe to open (:mod:`.sanitize`): student HTML cleaned fragment by
 fragment, the assembled body cleaned again, and the kit's own head added last (its style, and
@@ -58,10 +60,16 @@ KIT_CLASSES = {
 # ---------------------------------------------------------------------------------------------
 
 
-def write_verdicts(folder: Path, combined, notes: list[str] | None = None) -> Path:
-    """Write ``combined`` (:class:`~.integrity.Combined`) as ``folder/ddg-verdicts.json``."""
+def write_verdicts(
+    folder: Path, combined, notes: list[str] | None = None, *, sandboxed: bool = False
+) -> Path:
+    """Write ``combined`` (:class:`~.integrity.Combined`) as ``folder/ddg-verdicts.json``.
+
+    ``sandboxed``: the kernel ran in the sandbox, so it could not read the hidden tests before
+    they ran (without it, no output of the notebook is shown in the feedback)."""
     data = {
         "version": 1,
+        "sandboxed": bool(sandboxed),
         "cells": [
             {
                 "notebook": c.notebook,
@@ -88,12 +96,14 @@ def write_verdicts(folder: Path, combined, notes: list[str] | None = None) -> Pa
     return path
 
 
-def _read_verdicts(folder: Path) -> dict[tuple[str, str], dict]:
+def _read_verdicts(folder: Path) -> tuple[dict[tuple[str, str], dict], bool]:
+    """The regrade's verdicts by (notebook, grade_id), and whether the kernel was sandboxed."""
     try:
         data = json.loads((Path(folder) / VERDICTS_NAME).read_text(encoding="utf-8"))
     except (OSError, ValueError):
-        return {}
-    return {(c["notebook"], c["grade_id"]): c for c in data.get("cells", [])}
+        return {}, False
+    cells = {(c["notebook"], c["grade_id"]): c for c in data.get("cells", [])}
+    return cells, bool(data.get("sandboxed"))
 
 
 @dataclass
@@ -384,7 +394,7 @@ def _first_error(cell) -> str:
 # ---------------------------------------------------------------------------------------------
 
 
-def _page(assignment, student, name, ag_nb, src_nb, grades, verdicts, notes) -> str:
+def _page(assignment, student, name, ag_nb, src_nb, grades, verdicts, notes, sandboxed) -> str:
     src_cells = {nbs.nbgrader_meta(c).get("grade_id"): c for c in nbs.graded_cells(src_nb)}
     tests = {
         gid: c
@@ -400,6 +410,8 @@ def _page(assignment, student, name, ag_nb, src_nb, grades, verdicts, notes) -> 
         if gid in tests and BEGIN_HIDDEN in _text(tests[gid].get("source"))
     ]
     first_hidden = hidden_at[0] if hidden_at else len(ag_nb.cells)
+    if not sandboxed:  # the kernel could read the hidden tests from disk before they ran
+        first_hidden = 0
     # test cells missing from the submission, placed after the graded cell before them
     order = [gid for gid in src_cells if gid]
     present = {g for g in ag_ids if g}
@@ -455,8 +467,8 @@ def _page(assignment, student, name, ag_nb, src_nb, grades, verdicts, notes) -> 
                     _outputs(cell)
                     if i < first_hidden
                     else "<p class='ddg-muted'>Output not shown: cells that run after a test "
-                    "with hidden parts show no output in feedback. Run your notebook to see it."
-                    "</p>"
+                    "with hidden parts (or, without the grader's sandbox, any cell) show no "
+                    "output in feedback. Run your notebook to see it.</p>"
                 )
             parts.append(
                 "<section class='ddg-cell ddg-code'>"
@@ -533,7 +545,7 @@ def publish_feedback(
     if not books:
         return ["feedback could not be generated (no autograded notebook)"]
     grades = _gradebook(course_dir / "gradebook.db", assignment, student_id)
-    verdicts = _read_verdicts(autograded)
+    verdicts, sandboxed = _read_verdicts(autograded)
     fb.mkdir(parents=True, exist_ok=True)
     out_notes = []
     for path in books:
@@ -542,7 +554,15 @@ def publish_feedback(
             ag_nb = nbs.read(path)
             src_nb = nbs.read(src_path) if src_path.exists() else ag_nb
             body = _page(
-                assignment, student_id, path.stem, ag_nb, src_nb, grades, verdicts, notes or []
+                assignment,
+                student_id,
+                path.stem,
+                ag_nb,
+                src_nb,
+                grades,
+                verdicts,
+                notes or [],
+                sandboxed,
             )
         except Exception as err:  # a notebook nbformat cannot read: a page that says so
             body = (
