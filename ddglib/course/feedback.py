@@ -96,14 +96,15 @@ def write_verdicts(
     return path
 
 
-def _read_verdicts(folder: Path) -> tuple[dict[tuple[str, str], dict], bool]:
-    """The regrade's verdicts by (notebook, grade_id), and whether the kernel was sandboxed."""
+def _read_verdicts(folder: Path) -> tuple[dict[tuple[str, str], dict], bool, list[str]]:
+    """The regrade's verdicts by (notebook, grade_id), whether the kernel was sandboxed, and the
+    regrade's notes for the student."""
     try:
         data = json.loads((Path(folder) / VERDICTS_NAME).read_text(encoding="utf-8"))
     except (OSError, ValueError):
-        return {}, False
+        return {}, False, []
     cells = {(c["notebook"], c["grade_id"]): c for c in data.get("cells", [])}
-    return cells, bool(data.get("sandboxed"))
+    return cells, bool(data.get("sandboxed")), [str(n) for n in data.get("notes", [])]
 
 
 @dataclass
@@ -545,7 +546,8 @@ def publish_feedback(
     if not books:
         return ["feedback could not be generated (no autograded notebook)"]
     grades = _gradebook(course_dir / "gradebook.db", assignment, student_id)
-    verdicts, sandboxed = _read_verdicts(autograded)
+    verdicts, sandboxed, kept_notes = _read_verdicts(autograded)
+    notes = [*(notes or []), *(n for n in kept_notes if n not in (notes or []))]
     fb.mkdir(parents=True, exist_ok=True)
     out_notes = []
     for path in books:

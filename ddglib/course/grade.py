@@ -314,7 +314,12 @@ def grade_student(job: StudentJob) -> StudentResult:
         return done(FAILED, f"nbgrader could not grade the submission: {why}{by_regrade}")
     for path in sorted(autograded.glob("*.ipynb")):
         integrity.annotate_notebook(path, combined)
-    write_verdicts(autograded, combined, sandboxed=bool((job.sandbox or {}).get("use_bwrap")))
+    write_verdicts(
+        autograded,
+        combined,
+        regraded.student_notes if regraded is not None else [],
+        sandboxed=bool((job.sandbox or {}).get("use_bwrap")),
+    )
     parts = []
     for nb_name, d in deaths.items():
         where = d.get("grade_id") or f"cell {d.get('cell_index')}"

@@ -1112,6 +1112,7 @@ class RegradeResult:
     notes: list[str] = field(default_factory=list)
     seconds: float = 0.0
     available: bool = True
+    student_notes: list[str] = field(default_factory=list)  # plain words for the feedback
 
     def by_id(self) -> dict[tuple[str, str], RegradeCell]:
         return {(c.notebook, c.grade_id): c for c in self.cells}
@@ -1130,6 +1131,7 @@ class RegradeResult:
             notes=list(d.get("notes", [])),
             seconds=float(d.get("seconds", 0.0)),
             available=bool(d.get("available", True)),
+            student_notes=list(d.get("student_notes", [])),
         )
 
 
@@ -1197,6 +1199,10 @@ def regrade(
         result.cells += cells_out
         for label, what in session.bad_cells.items():
             result.notes.append(f"{name}: cell {label} {what} in the regrade and was skipped")
+            result.student_notes.append(
+                f"In {name}.ipynb, the cell {label} {what} when your code ran again in a fresh "
+                "process (the integrity regrade), so what it defines was missing there."
+            )
         if session.broken:
             result.notes.append(f"{name}: {session.broken}")
     result.available = not all(c.status == "unavailable" for c in result.cells) or not result.cells
