@@ -123,3 +123,31 @@ def test_markdown_that_is_safe_is_left_alone():
     assert sanitize.markdown_is_safe(text)
     assert not sanitize.markdown_is_safe("[x](javascript:alert(1))")
     assert not sanitize.markdown_is_safe("text <img src=x onerror=alert(1)>")
+
+
+class _FakeSession:
+    def __init__(self, error):
+        self.error = error
+
+    def ensure(self):
+        raise self.error
+
+
+def _plan(n=2):
+    tests = [rg.TestCell("nb", f"t{i}", 1.0, "pass", "pass") for i in range(n)]
+    nb = rg.NotebookPlan("nb", [], [], tests, "", [], [])
+    return rg.AssignmentPlan("a", {"nb": nb}, [], []), nb
+
+
+def test_a_worker_broken_by_the_submission_before_any_test_fails_every_cell():
+    plan, nb = _plan()
+    out = []
+    rg._replay(_FakeSession(rg._Broken("failed too many times")), plan, nb, out)
+    assert [(c.status, c.score, c.review) for c in out] == [("fail", 0.0, "")] * 2
+
+
+def test_a_worker_that_never_came_up_marks_cells_for_review():
+    plan, nb = _plan()
+    out = []
+    rg._replay(_FakeSession(rg.Unavailable("the regrade worker did not start")), plan, nb, out)
+    assert all(c.status == "unavailable" and "did not start" in c.review for c in out)

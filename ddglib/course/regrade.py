@@ -1223,6 +1223,8 @@ def _replay(
     """
     from ddglib import grading
 
+    figures: list[str] = []  # the error pictures of the cell being replayed
+
     def add(t, score, status, message="", review=""):
         images = [] if status == "pass" else figures[:3]
         out.append(
@@ -1244,14 +1246,13 @@ def _replay(
             add(t, 0.0, "fail", f"not run: {err}")
         return
     limit = 1.5 * plan.cell_time_limit + 5.0
-    figures: list[str] = []
     watchdog = _Watchdog()
     try:
         for t in plan_nb.tests:
+            figures.clear()
             if t.grade_id in plan.skip:
                 add(t, 0.0, "skipped", f"not regraded: {plan.skip[t.grade_id]}")
                 continue
-            figures: list[str] = []
             try:
                 try:
                     watchdog.arm(limit)
