@@ -44,10 +44,11 @@ from . import nbgrader_glue as glue
 from . import notebooks as nbs
 from . import regrade as rg
 from . import sandbox as sb
-from .feedback import publish_feedback
+from .feedback import publish_feedback, write_verdicts
 from .kernel import KERNEL_STATUS_FILE, course_config_lines
 from .layout import Course, CourseError
 from .release import prepare_template
+from .sanitize import sanitize_notebook
 from .state import GradingState, files_fingerprint, settings_fingerprint
 from .submissions import Found, discover
 
@@ -277,7 +278,8 @@ def grade_student(job: StudentJob) -> StudentResult:
             course_dir, job.assignment, time_limit=job.time_limit, make_feedback=False
         )
     (course_dir / "grading-output.log").write_text(run.log, encoding="utf-8")
-    regraded = regrading.result() if regrading is not None else None
+    regraded = regrading.result(job.time_limit + 120) if regrading is not None else None
+    _sanitize_notebooks(course_dir, template, job)  # before anything is copied out
     scores = glue.read_scores(course_dir / "gradebook.db", job.assignment, [job.student_id])
     autograded = course_dir / "autograded" / job.student_id / job.assignment
     graded = (in_process or not run.timed_out) and job.student_id in scores and autograded.is_dir()
@@ -312,7 +314,12 @@ def grade_student(job: StudentJob) -> StudentResult:
         return done(FAILED, f"nbgrader could not grade the submission: {why}{by_regrade}")
     for path in sorted(autograded.glob("*.ipynb")):
         integrity.annotate_notebook(path, combined)
-    notes += publish_feedback(course_dir, job.assignment, job.student_id, job.secret_hidden)
+    write_verdicts(
+        autograded,
+        combined,
+        regraded.student_notes if regraded is not None else [],
+        sandboxed=bool((job.sandbox or {}).get("use_bwrap")),
+    )
     parts = []
     for nb_name, d in deaths.items():
         where = d.get("grade_id") or f"cell {d.get('cell_index')}"
@@ -321,11 +328,34 @@ def grade_student(job: StudentJob) -> StudentResult:
             f"{d.get('description', 'the kernel died')} in {where} of {nb_name}.ipynb"
             + (f"; the regrade scored the {len(later)} test cells after it" if later else "")
         )
+    student_notes = [f"Your notebook's kernel stopped while grading: {p}." for p in parts] + (
+        [f"Grading was stopped after {job.time_limit:g} s."] if run.timed_out else []
+    )
+    notes += publish_feedback(
+        course_dir, job.assignment, job.student_id, job.secret_hidden, notes=student_notes
+    )
     if run.timed_out or any(d.get("stopped") for d in deaths.values()):
         return done(TIMEOUT, "; ".join(parts) or f"grading took longer than {job.time_limit:g} s")
     if deaths:
         return done(KERNEL_DIED, "; ".join(parts))
     return done(GRADED)
+
+
+def _sanitize_notebooks(course_dir: Path, template: Path, job: StudentJob) -> None:
+    """Make the student's notebooks under the grading folder safe to render (the formgrader
+    shows the autograded ones inside the instructor's Jupyter): see :mod:`.sanitize`."""
+    trusted = set()
+    for path in (template / "source" / job.assignment).glob("*.ipynb"):
+        for cell in nbs.read(path).cells:
+            if cell.cell_type == "markdown" and not nbs.nbgrader_meta(cell).get("solution"):
+                src = cell.source if isinstance(cell.source, str) else "".join(cell.source)
+                trusted.add(src)
+    for step in ("autograded", "submitted"):
+        for path in sorted((course_dir / step / job.student_id / job.assignment).glob("*.ipynb")):
+            try:
+                nbs.write(sanitize_notebook(nbs.read(path), trusted), path)
+            except Exception:  # unreadable as a notebook: nothing a renderer could show
+                path.unlink()
 
 
 def _autograde_here(course_dir: Path, assignment: str, time_limit: float) -> glue.IsolatedRun:
@@ -371,6 +401,7 @@ class _Regrade:
 
     def __init__(self, job: StudentJob, submitted: Path, course_dir: Path):
         self._out: list = []
+        self._plan = job.regrade["plan"]
         self._thread = threading.Thread(
             target=self._run, args=(job, submitted, course_dir), daemon=True
         )
@@ -402,8 +433,19 @@ class _Regrade:
                 rg.RegradeResult(notes=[f"the regrade failed: {type(err).__name__}: {err}"])
             )
 
-    def result(self) -> rg.RegradeResult | None:
-        self._thread.join()
+    def result(self, timeout: float | None = None) -> rg.RegradeResult | None:
+        """The regrade's result; one still running ``timeout`` seconds from now (its own limits
+        failed to stop it) scores every cell 0, flagged for review."""
+        self._thread.join(timeout)
+        if self._thread.is_alive():  # stuck on what the submission sent it: its cells fail
+            why = "the regrade of your code did not finish within its time limit"
+            return rg.RegradeResult(
+                cells=[
+                    rg.RegradeCell(t.notebook, t.grade_id, t.points, 0.0, "fail", why, review=why)
+                    for t in self._plan.test_cells
+                ],
+                notes=[why],
+            )
         return self._out[0] if self._out else None
 
 
@@ -433,8 +475,8 @@ def _cell_rows(combined, cells, template: Path, assignment: str, graded: bool) -
                 "notebook_score": v.notebook_score,
                 "regrade_score": v.regrade_score,
                 "regrade_status": v.regrade_status,
-                "flag": "yes" if v.flag else "",
-                "regrade_message": v.message if v.regrade_status == "fail" else "",
+                "flag": "yes" if v.flag else ("review" if v.review else ""),
+                "regrade_message": v.message if v.regrade_status != "pass" else "",
             }
         )
     manual = [asdict(c) for c in cells if c.kind == "manual"]
