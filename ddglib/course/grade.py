@@ -24,18 +24,15 @@ dies costs only the cells it could not run (the regrade scores those). ``OUT/log
 
 from __future__ import annotations
 
-import csv
 import hashlib
-import html
 import os
 import shutil
 import signal
 import sys
-import tempfile
 import threading
 import time
 import warnings
-from collections.abc import Callable, Iterable
+from collections.abc import Callable
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
@@ -47,56 +44,31 @@ from . import sandbox as sb
 from .feedback import publish_feedback
 from .kernel import KERNEL_STATUS_FILE, course_config_lines
 from .layout import Course, CourseError
+from .manual import changed_grades
+from .notices import problem_page
 from .release import prepare_template
-from .state import GradingState, files_fingerprint, settings_fingerprint
-from .submissions import Found, discover
+from .submissions import Found
+from .tables import (  # noqa: F401 (the status values, also used by grade_student)
+    FAILED,
+    GRADED,
+    GRADES_COLUMNS,
+    INVALID,
+    KERNEL_DIED,
+    MISSING,
+    TESTS_COLUMNS,
+    TIMEOUT,
+)
 
 __all__ = [
     "StudentJob",
     "StudentResult",
     "grade_student",
     "grade_class",
+    "grade_jobs",
     "GRADES_COLUMNS",
+    "TESTS_COLUMNS",
     "run_jobs",
 ]
-
-GRADES_COLUMNS = [
-    "student_id",
-    "assignment",
-    "score",
-    "max_score",
-    "auto_score",
-    "auto_max_score",
-    "manual_max_score",
-    "needs_manual_grading",
-    "status",
-    "message",
-    "notebook_auto_score",
-    "regrade_auto_score",
-    "flag",
-]
-TESTS_COLUMNS = [
-    "student_id",
-    "assignment",
-    "notebook",
-    "grade_id",
-    "kind",
-    "score",
-    "max_score",
-    "notebook_score",
-    "regrade_score",
-    "regrade_status",
-    "flag",
-    "regrade_message",
-]
-
-# status values of a row of grades.csv
-GRADED = "graded"  # autograded; written answers may still await manual grading
-MISSING = "missing"  # no notebook of the assignment in the student's folder
-INVALID = "invalid"  # a notebook that is not a readable notebook, or a folder name that is no id
-TIMEOUT = "timeout"  # grading took longer than the student's time limit and was stopped
-FAILED = "failed"  # nbgrader could not grade the submission (the regrade scored it)
-KERNEL_DIED = "kernel-died"  # the kernel died (os._exit, a crash, a limit): later cells regraded
 
 
 @dataclass
@@ -139,19 +111,28 @@ class StudentResult:
     flag: str = ""
     in_gradebook: bool = False  # the student's temporary gradebook holds the submission
     reused: bool = False  # kept from an earlier run with the same inputs
+    manual_score: float = 0.0  # the graders' points (written answers), from the gradebook
+    late_penalty: float = 0.0
+    submitted_at: str = ""
+    due: str = ""
+    hours_late: float | None = None
+    submission: str = ""  # the entries of SUBMISSIONS it was made from
 
     def row(self) -> dict:
+        """This result as a row of grades.csv (the run's tables are made by :mod:`.tables`)."""
         d = asdict(self)
-        out = {k: d[k] for k in GRADES_COLUMNS}
+        out = {k: d.get(k, "") for k in GRADES_COLUMNS}
         for k in ("score", "max_score", "auto_score", "auto_max_score", "manual_max_score"):
             out[k] = f"{float(out[k]):g}"
-        for k in ("notebook_auto_score", "regrade_auto_score"):
+        for k in ("manual_score", "late_penalty"):
+            out[k] = f"{float(out[k]):g}"
+        for k in ("notebook_auto_score", "regrade_auto_score", "hours_late"):
             out[k] = "" if out[k] is None else f"{float(out[k]):g}"
         out["needs_manual_grading"] = "yes" if self.needs_manual_grading else "no"
         return out
 
     @classmethod
-    def from_row(cls, row: dict) -> StudentResult:
+    def from_row(cls, row: dict, reused: bool = True) -> StudentResult:
         def num(k):
             v = row.get(k, "")
             return float(v) if v not in ("", None) else None
@@ -170,7 +151,13 @@ class StudentResult:
             notebook_auto_score=num("notebook_auto_score"),
             regrade_auto_score=num("regrade_auto_score"),
             flag=row.get("flag", ""),
-            reused=True,
+            reused=reused,
+            manual_score=num("manual_score") or 0.0,
+            late_penalty=num("late_penalty") or 0.0,
+            submitted_at=row.get("submitted_at", ""),
+            due=row.get("due", ""),
+            hours_late=num("hours_late"),
+            submission=row.get("submission", ""),
         )
 
 
@@ -507,23 +494,6 @@ def run_jobs(
     pool.shutdown(wait=True)
 
 
-def _write_csv(path: Path, columns: list[str], rows: Iterable[dict]) -> None:
-    tmp = path.with_suffix(path.suffix + ".tmp")
-    with tmp.open("w", newline="", encoding="utf-8") as fh:
-        w = csv.DictWriter(fh, fieldnames=columns, extrasaction="ignore")
-        w.writeheader()
-        for r in rows:
-            w.writerow(r)
-    os.replace(tmp, path)
-
-
-def _read_csv(path: Path) -> list[dict]:
-    if not path.exists():
-        return []
-    with path.open(newline="", encoding="utf-8") as fh:
-        return list(csv.DictReader(fh))
-
-
 class _Output:
     """The output folder: an nbgrader course that collects every student's results."""
 
@@ -546,10 +516,24 @@ class _Output:
                 f"could not update the assignment {assignment} in {db} (see "
                 f"{self.out / 'logs' / 'generate.log'})"
             )
-        self.grades = [r for r in _read_csv(self.out / "grades.csv")]
-        self.tests = [r for r in _read_csv(self.out / "tests.csv")]
 
-    def add(self, res: StudentResult, notebook_names: list[str]) -> None:
+    def answers_before(self, sid: str, answers: dict[str, set[str]]) -> dict[str, str] | None:
+        """Digests of the answers last graded into the folder (before they are replaced)."""
+        from .manual import answer_digests
+
+        folder = self.out / "submitted" / sid / self.assignment
+        books = {p.stem: p for p in folder.glob("*.ipynb")} if folder.is_dir() else {}
+        return answer_digests(books, answers) if books else None
+
+    def add(
+        self,
+        res: StudentResult,
+        notebook_names: list[str],
+        *,
+        changed: set[tuple[str, str]] | frozenset = frozenset(),
+        timestamp=None,
+    ) -> list:
+        """Copy one student's results in; returns the graders' entries kept in the gradebook."""
         sid, a = res.student_id, self.assignment
         work = Path(res.course_dir) if res.course_dir else None
         for step in ("submitted", "autograded", "feedback"):
@@ -562,10 +546,18 @@ class _Output:
             for name in ("grading-output.log",):
                 if (work / name).exists():
                     shutil.copy2(work / name, self.out / "logs" / f"{sid}.{a}.log")
+        kept = []
         if res.in_gradebook and work is not None:
             with warnings.catch_warnings():  # nbgrader's own SQLAlchemy usage warns on merge
                 warnings.filterwarnings("ignore", message=".*not in session.*")
-                glue.merge_submission(work / "gradebook.db", self.out / "gradebook.db", a, sid)
+                kept = glue.merge_submission(
+                    work / "gradebook.db",
+                    self.out / "gradebook.db",
+                    a,
+                    sid,
+                    changed=changed,
+                    timestamp=timestamp,
+                )
         fb = self.out / "feedback" / sid / a
         if res.status != GRADED or not any(fb.glob("*.html")):
             fb.mkdir(parents=True, exist_ok=True)
@@ -573,85 +565,19 @@ class _Output:
                 page = fb / f"{name}.html"
                 if not page.exists():
                     page.write_text(_problem_page(res, name), encoding="utf-8")
-        self.grades = [
-            r for r in self.grades if not (r["student_id"] == sid and r["assignment"] == a)
-        ]
-        self.grades.append(res.row())
-        self.grades.sort(key=lambda r: (r["assignment"], r["student_id"]))
-        self.tests = [
-            r for r in self.tests if not (r["student_id"] == sid and r["assignment"] == a)
-        ]
-        for c in res.cells:
-            self.tests.append(
-                {
-                    "student_id": sid,
-                    "assignment": a,
-                    "notebook": c["notebook"],
-                    "grade_id": c["grade_id"],
-                    "kind": c["kind"],
-                    "score": f"{c['score']:g}",
-                    "max_score": f"{c['max_score']:g}",
-                    "notebook_score": _num(c.get("notebook_score")),
-                    "regrade_score": _num(c.get("regrade_score")),
-                    "regrade_status": c.get("regrade_status", ""),
-                    "flag": c.get("flag", ""),
-                    "regrade_message": c.get("regrade_message", ""),
-                }
-            )
-        self.tests.sort(key=lambda r: (r["assignment"], r["student_id"], r["notebook"]))
-        _write_csv(self.out / "grades.csv", GRADES_COLUMNS, self.grades)
-        _write_csv(self.out / "tests.csv", TESTS_COLUMNS, self.tests)
-
-
-def _num(x) -> str:
-    return "" if x is None else f"{float(x):g}"
+        return kept
 
 
 def _problem_page(res: StudentResult, notebook: str) -> str:
-    rows = [c for c in res.cells if c.get("notebook") == notebook and c.get("kind") == "auto"]
-    table = ""
-    if any(c.get("regrade_score") is not None for c in rows):
-        items = "".join(
-            f"<li>{html.escape(c['grade_id'])}: {c['score']:g} of {c['max_score']:g}"
-            + (f" &mdash; {html.escape(c['regrade_message'])}" if c.get("regrade_message") else "")
-            + "</li>\n"
-            for c in rows
-        )
-        table = (
-            "<p>Your functions were run again in a fresh process and the tests checked there "
-            f"(the integrity regrade):</p>\n<ul>\n{items}</ul>\n"
-        )
-    text = {
-        MISSING: "No notebook of this assignment was found in your submission.",
-        INVALID: "Your submission could not be graded.",
-        TIMEOUT: "Grading your notebook took too long and was stopped.",
-        FAILED: "Your notebook could not be graded.",
-    }.get(res.status, "Feedback for this notebook could not be generated.")
-    return (
-        "<!DOCTYPE html>\n<html><head><meta charset='utf-8'><title>"
-        f"{html.escape(res.assignment)}: {html.escape(notebook)}</title></head><body>\n"
-        f"<h1>{html.escape(res.assignment)} &mdash; {html.escape(notebook)}.ipynb</h1>\n"
-        f"<p>{html.escape(text)}</p>\n<p>Details: {html.escape(res.message or 'none')}</p>\n"
-        f"{table}<p>Score: {res.score:g} / {res.max_score:g}</p>\n</body></html>\n"
+    return problem_page(
+        res.assignment, notebook, res.status, res.message, res.score, res.max_score, res.cells
     )
 
 
-def _default_time_limit(template: Path, assignment: str, cell_timeout: int) -> float:
-    n_cells = sum(
-        sum(1 for c in nbs.read(p).cells if c.cell_type == "code")
-        for p in (template / "release" / assignment).glob("*.ipynb")
-    )
-    return float(cell_timeout * (n_cells + 2) + 120)
-
-
-def grade_class(
-    course: Course,
-    assignment: str,
-    submissions: Path,
-    out: Path,
+def grade_jobs(
+    plan,
+    record: Callable,
     *,
-    cell_timeout: int | None = None,
-    student_time_limit: float | None = None,
     workers: int | None = None,
     keep_work: bool = False,
     progress: bool | None = None,
@@ -659,32 +585,23 @@ def grade_class(
     sandbox: bool | None = None,
     regrade: bool = True,
     limits: sb.Limits | None = None,
-    force: bool = False,
-) -> list[StudentResult]:
-    """Grade every submission of ``assignment`` in ``submissions`` into ``out`` (see the module).
+) -> None:
+    """Grade the students of ``plan.to_grade`` (a :class:`~ddglib.course.planning.Plan`).
 
-    ``workers`` students are graded at once (default: one per CPU core). ``sandbox`` (default:
-    whenever bubblewrap works here) runs student code sandboxed; ``regrade`` runs the integrity
-    regrade; ``limits`` are the resource limits of each sandboxed process. Students already
-    graded into ``out`` with the same inputs are skipped unless ``force``.
-
-    Raises :class:`CourseError` for the instructor's mistakes (unknown assignment, missing
-    submissions folder, no student folders); a student's problem is a row of grades.csv instead.
+    Each result is merged into the output folder as it arrives, keeping what graders entered
+    there (:func:`~ddglib.course.nbgrader_glue.merge_submission`), and handed to
+    ``record(result, found, answer_digests)``. The gradebook is backed up first when it already
+    holds submissions of the assignment.
     """
     from tqdm.auto import tqdm
 
-    course.require(assignment)
-    submissions = Path(submissions)
-    if not submissions.exists():
-        raise CourseError(f"submissions folder {submissions} does not exist")
-    out = Path(out)
-    if out.exists() and not out.is_dir():
-        raise CourseError(f"--out {out} exists and is not a folder")
-    timeout = int(
-        cell_timeout if cell_timeout is not None else (course.settings.get("timeout") or 30)
-    )
+    from .gradebook import backup, has_submissions
+    from .manual import answer_digests
+    from .notices import scrub_paths
+
+    course, assignment, out = plan.course, plan.assignment, plan.out
+    work_root, timeout, names = plan.work_root, plan.timeout, plan.names
     workers = max(1, workers if workers is not None else (os.cpu_count() or 1))
-    names = course.notebook_names(assignment)
     secrets = set()
     for p in course.source_notebooks(assignment):
         secrets |= nbs.secret_lines(nbs.read(p))["hidden test"]
@@ -698,124 +615,104 @@ def grade_class(
     sandbox_settings = {
         "use_bwrap": use_bwrap,
         "limits": limits.to_dict(),
-        "exclude": sorted({str(course.root.resolve()), str(out.resolve())}),
+        "exclude": sorted({str(course.root.resolve()), str(Path(out).resolve())}),
     }
-
-    _remove_stale_work_dirs()
-    work_root = Path(tempfile.mkdtemp(prefix=f"ddg-grade-{assignment}-"))
-    (work_root / "owner.pid").write_text(str(os.getpid()))
+    template = prepare_template(course, assignment, work_root / "_template", timeout=timeout)
+    regrade_settings = None
+    if regrade:
+        rplan = rg.load_plan(course.source / assignment, assignment, cell_time_limit=timeout)
+        files = rg.prepare_worker_files(rplan, work_root / "_regrade")
+        for n in files.notes:
+            log(f"note: regrade: {n}")
+        regrade_settings = {"plan": rplan, "files": files}
+    db = Path(out) / "gradebook.db"
+    if has_submissions(db, assignment):
+        copy = backup(db, Path(out) / "backups", assignment)
+        log(f"gradebook backed up to {copy} before grading again")
+    output = _Output(out, course, assignment, template, timeout)
+    found_by_id = {f.student_id: f for f in plan.to_grade}
+    jobs = []
+    for f in plan.to_grade:
+        job = _job(f, assignment, course, template, names, work_root, plan.time_limit, timeout,
+                   secrets)  # fmt: skip
+        job.sandbox = sandbox_settings
+        job.regrade = regrade_settings
+        job.box_root = str(work_root / "boxes")
+        jobs.append(job)
+    show = sys.stderr.isatty() if progress is None else progress
+    bar = tqdm(
+        total=len(jobs),
+        desc=f"grading {assignment}",
+        unit="student",
+        disable=not show,
+        file=sys.stderr,
+    )
+    n_done = 0
     try:
-        found, notes = discover(submissions, assignment, names, work_root)
-        for n in notes:
-            log(f"note: {n}")
-        template = prepare_template(course, assignment, work_root / "_template", timeout=timeout)
-        limit = student_time_limit or _default_time_limit(template, assignment, timeout)
-        regrade_settings = None
-        if regrade:
-            plan = rg.load_plan(course.source / assignment, assignment, cell_time_limit=timeout)
-            files = rg.prepare_worker_files(plan, work_root / "_regrade")
-            for n in files.notes:
-                log(f"note: regrade: {n}")
-            regrade_settings = {"plan": plan, "files": files}
-        output = _Output(out, course, assignment, template, timeout)
-        state = GradingState(out, assignment)
-        settings_fp = settings_fingerprint(
-            course.source / assignment,
-            course.config_file,
-            {
-                "timeout": timeout,
-                "time_limit": limit,
-                "sandbox": {k: v for k, v in sandbox_settings.items() if k != "exclude"},
-                "regrade": bool(regrade),
-            },
-        )
-        previous = {r["student_id"]: r for r in output.grades if r["assignment"] == assignment}
-        jobs, results, fingerprints = [], [], {}
-        for f in found:
-            if not f.valid_id:
-                res = StudentResult(
-                    f.student_id,
-                    assignment,
-                    INVALID,
-                    message="the folder name is not a usable student id "
-                    "(letters, digits, and . _ @ + - only)",
+        for res in run_jobs(jobs, grade_student, workers):
+            f = found_by_id[res.student_id]
+            res.message = scrub_paths(res.message, [work_root])
+            now = answer_digests(f.files, plan.answers)
+            record_before = plan.state.students.get(res.student_id, {})
+            before = record_before.get("answers")
+            if before is None:
+                before = output.answers_before(res.student_id, plan.answers)
+            graded_cells = [(c["notebook"], c["grade_id"]) for c in res.cells]
+            changed = changed_grades(before, now, graded_cells, plan.answers)
+            kept = output.add(res, names, changed=changed, timestamp=f.timestamp)
+            again = [k for k in kept if k.answer_changed]
+            if again:
+                log(
+                    f"{res.student_id}: answer changed since it was graded by hand, kept and "
+                    "flagged to grade again: " + ", ".join(k.grade_id for k in again)
                 )
-                res.auto_max_score, res.manual_max_score = _max_scores(template, assignment)
-                res.max_score = res.auto_max_score + res.manual_max_score
-                output.add(res, names)
-                results.append(res)
-                continue
-            fp = files_fingerprint(settings_fp, f.student_id, f.files)
-            fingerprints[f.student_id] = fp
-            if not force and state.is_done(f.student_id, fp) and f.student_id in previous:
-                results.append(StudentResult.from_row(previous[f.student_id]))
-                continue
-            job = _job(f, assignment, course, template, names, work_root, limit, timeout, secrets)
-            job.sandbox = sandbox_settings
-            job.regrade = regrade_settings
-            job.box_root = str(work_root / "boxes")
-            jobs.append(job)
-        kept = len(results) - sum(1 for r in results if not r.reused)
-        if kept:
-            log(
-                f"{kept} student(s) already graded with these files and settings: kept "
-                "(use --force to grade them again)"
-            )
-        show = sys.stderr.isatty() if progress is None else progress
-        bar = tqdm(
-            total=len(jobs),
-            desc=f"grading {assignment}",
-            unit="student",
-            disable=not show,
-            file=sys.stderr,
-        )
-        n_done = 0
-        try:
-            for res in run_jobs(jobs, grade_student, workers):
-                output.add(res, names)
-                state.mark(res.student_id, fingerprints[res.student_id], res.status, res.seconds)
-                n_done += 1
-                if not keep_work and res.course_dir:
-                    shutil.rmtree(res.course_dir, ignore_errors=True)
-                results.append(res)
-                bar.set_postfix_str(f"{res.student_id}: {res.status}")
-                bar.update(1)
-                if not show:
-                    log(
-                        f"{res.student_id}: {res.status}, {res.score:g}/{res.max_score:g} "
-                        f"({res.seconds:.1f} s){' - ' + res.message if res.message else ''}"
-                        + (f" [{res.flag}]" if res.flag else "")
-                    )
-        except KeyboardInterrupt:
-            bar.close()
-            log(
-                f"\ninterrupted: {n_done} of {len(jobs)} students graded and saved in {out}; run "
-                "the same command again to grade the others"
-            )
-            raise
+            record(res, f, now)
+            n_done += 1
+            if not keep_work and res.course_dir:
+                shutil.rmtree(res.course_dir, ignore_errors=True)
+            bar.set_postfix_str(f"{res.student_id}: {res.status}")
+            bar.update(1)
+            if not show:
+                log(
+                    f"{res.student_id}: {res.status}, {res.score:g}/{res.max_score:g} "
+                    f"({res.seconds:.1f} s){' - ' + res.message if res.message else ''}"
+                    + (f" [{res.flag}]" if res.flag else "")
+                )
+    except KeyboardInterrupt:
         bar.close()
-    finally:
-        if keep_work:
-            (work_root / "owner.pid").unlink(missing_ok=True)  # not a stale folder: keep it
-            log(f"work folders kept in {work_root}")
-        else:
-            shutil.rmtree(work_root, ignore_errors=True)
-    return sorted(results, key=lambda r: r.student_id)
+        log(
+            f"\ninterrupted: {n_done} of {len(jobs)} students graded and saved in {out}; run "
+            "the same command again to grade the others"
+        )
+        raise
+    bar.close()
 
 
-def _remove_stale_work_dirs() -> None:
-    """Delete the temporary folders of grading runs that were killed (their owner is gone)."""
-    for folder in Path(tempfile.gettempdir()).glob("ddg-grade-*"):
-        try:
-            pid = int((folder / "owner.pid").read_text())
-        except (OSError, ValueError):
-            continue
-        try:
-            os.kill(pid, 0)
-        except ProcessLookupError:
-            shutil.rmtree(folder, ignore_errors=True)
-        except PermissionError:
-            pass
+def grade_class(
+    course: Course,
+    assignment: str,
+    submissions: Path,
+    out: Path,
+    **options,
+) -> list[StudentResult]:
+    """Grade every submission of ``assignment`` in ``submissions`` into ``out``.
+
+    The options are those of :func:`ddglib.course.planning.run_grading` (``workers``,
+    ``sandbox``, ``regrade``, ``limits``, ``force``, ``roster``, ``students``, ``due``,
+    ``late_policy``, ``extensions``, ...). Returns one result per student of the assignment in
+    ``out`` (``reused`` for those not graded in this run), with the graders' scores included.
+
+    Raises :class:`CourseError` for the instructor's mistakes (unknown assignment, missing
+    submissions folder, no student folders); a student's problem is a row of grades.csv instead.
+    """
+    from .planning import run_grading
+
+    run = run_grading(course, assignment, submissions, out, **options)
+    graded = set(run.graded)
+    return [
+        StudentResult.from_row(c.row, reused=sid not in graded)
+        for sid, c in sorted(run.rows.items())
+    ]
 
 
 def _job(

@@ -14,14 +14,94 @@ from pathlib import Path
 
 from .nbgrader_glue import CONFIG_NAME, load_config_values
 
-__all__ = ["Course", "CourseError", "find_course_root", "STUDENT_ID"]
+__all__ = ["Course", "CourseError", "find_course_root", "STUDENT_ID", "id_problem"]
 
-#: What a student id (a submission folder's name) may look like: nbgrader keeps it in paths.
-STUDENT_ID = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.@+-]{0,99}$")
+#: What a student id may look like (nbgrader keeps it in paths). Anchored with ``\A`` and ``\Z``
+#: so that ``match`` tests the whole string: ``$`` would also match before a trailing newline.
+STUDENT_ID = re.compile(r"\A[A-Za-z0-9][A-Za-z0-9_.@+-]{0,99}\Z")
+
+_CONTROL = re.compile(r"[\x00-\x1f\x7f-\x9f]")
+
+
+def id_problem(name: str) -> str:
+    """Why ``name`` cannot be a student id, or ``""`` when it can."""
+    if _CONTROL.search(name):
+        return f"{name!r} contains a control character"
+    if not STUDENT_ID.fullmatch(name):
+        return (
+            f"{name!r} is not a usable student id (1 to 100 letters, digits and . _ @ + -, "
+            "starting with a letter or digit)"
+        )
+    return ""
 
 
 class CourseError(Exception):
     """The instructor's mistake (unknown assignment, missing folder): ddg-course exits non-zero."""
+
+
+_WANTED = {
+    ("CourseDirectory", "source_directory"): "source_directory",
+    ("CourseDirectory", "release_directory"): "release_directory",
+    ("CourseDirectory", "course_id"): "course_id",
+    ("Execute", "timeout"): "timeout",
+    ("ExecutePreprocessor", "timeout"): "timeout",
+}
+
+
+def _literal_settings(config_file: Path) -> dict | None:
+    """The settings :func:`load_config_values` returns, when the file states them as literals.
+
+    None when the file could set them in a way only running it shows (a computed value, a sub-
+    config, an assignment to ``c.CourseDirectory`` as a whole).
+    """
+    import ast
+
+    try:
+        tree = ast.parse(Path(config_file).read_text(encoding="utf-8"))
+    except (OSError, SyntaxError, ValueError):
+        return None
+
+    def key_of(target) -> tuple:
+        parts = []
+        while isinstance(target, ast.Attribute):
+            parts.append(target.attr)
+            target = target.value
+        return tuple(reversed(parts)) if isinstance(target, ast.Name) and target.id == "c" else ()
+
+    top = set()
+    values: dict = {}
+    for node in tree.body:  # in order: the last assignment wins, as when the file runs
+        if isinstance(node, ast.Assign):
+            for t in node.targets:
+                key = key_of(t)
+                if len(key) == 1 and key[0] in {k[0] for k in _WANTED}:
+                    return None  # a whole section assigned at once
+                if key in _WANTED:
+                    if not isinstance(node.value, ast.Constant):
+                        return None
+                    top.add(id(node))
+                    name = _WANTED[key]
+                    if key[0] == "ExecutePreprocessor" and values.get("_timeout_from") == "E":
+                        continue  # load_config_values prefers Execute.timeout
+                    values[name] = node.value.value
+                    if name == "timeout":
+                        values["_timeout_from"] = "E" if key[0] == "Execute" else "P"
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Call):
+            fn = node.func
+            name = fn.attr if isinstance(fn, ast.Attribute) else getattr(fn, "id", "")
+            if name in ("load_subconfig", "exec", "eval", "setattr"):
+                return None
+        if isinstance(node, ast.Assign | ast.AugAssign | ast.AnnAssign) and id(node) not in top:
+            targets = node.targets if isinstance(node, ast.Assign) else [node.target]
+            if any(key_of(t) in _WANTED for t in targets):
+                return None  # set inside a condition or a loop, or computed
+    return {
+        "source_directory": values.get("source_directory", "source"),
+        "release_directory": values.get("release_directory", "release"),
+        "course_id": values.get("course_id", ""),
+        "timeout": values.get("timeout"),
+    }
 
 
 def find_course_root(start: Path | None = None) -> Path:
@@ -65,7 +145,13 @@ class Course:
 
     @cached_property
     def settings(self) -> dict:
-        return load_config_values(self.config_file)
+        """Folder names, course id and cell timeout from ``nbgrader_config.py``.
+
+        Read without running the file when it sets them as plain literals (running it imports
+        nbconvert and nbgrader, seconds for every command); otherwise by traitlets, as nbgrader
+        itself does.
+        """
+        return _literal_settings(self.config_file) or load_config_values(self.config_file)
 
     @property
     def source(self) -> Path:
@@ -100,3 +186,26 @@ class Course:
 
     def notebook_names(self, assignment: str) -> list[str]:
         return [p.stem for p in self.source_notebooks(assignment)]
+
+    def grade_ids(self) -> dict[str, set[str]]:
+        """The grade ids of every assignment's graded cells: how a notebook is recognised."""
+        import json
+
+        out: dict[str, set[str]] = {}
+        for a in self.assignments():
+            ids: set[str] = set()
+            for path in self.source_notebooks(a):
+                ids |= notebook_grade_ids(json.loads(path.read_text(encoding="utf-8")))
+            out[a] = ids
+        return out
+
+
+def notebook_grade_ids(nb: dict) -> set[str]:
+    """The ``grade_id`` of every cell of a notebook read as plain JSON."""
+    ids = set()
+    for cell in nb.get("cells", []) if isinstance(nb, dict) else []:
+        meta = cell.get("metadata", {}) if isinstance(cell, dict) else {}
+        gid = (meta.get("nbgrader") or {}).get("grade_id") if isinstance(meta, dict) else None
+        if isinstance(gid, str) and gid:
+            ids.add(gid)
+    return ids

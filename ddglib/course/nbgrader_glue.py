@@ -12,8 +12,9 @@ A *course folder* here is a small nbgrader course on disk::
 :func:`make_course` builds one; :func:`generate`, :func:`autograde` and :func:`feedback` run
 nbgrader's converters on it in this process; :func:`run_isolated` runs autograde and feedback in a
 child Python process with a wall-clock limit (student code runs there, in nbgrader's kernel);
-:func:`read_scores` reads the gradebook; :func:`merge_submission` copies one student's grades into
-another gradebook by names (assignment, notebook, cell), not by database ids.
+:func:`read_scores` reads the gradebook; :func:`merge_submission` copies one student's automatic
+grades into another gradebook by names (assignment, notebook, cell), not by database ids, keeping
+what graders entered there; :func:`set_deadlines` writes due dates, extensions and late penalties.
 """
 
 from __future__ import annotations
@@ -45,6 +46,8 @@ __all__ = [
     "CellScore",
     "read_scores",
     "merge_submission",
+    "KeptGrade",
+    "set_deadlines",
     "validate_notebook",
 ]
 
@@ -403,44 +406,159 @@ def read_scores(
     return out
 
 
-def merge_submission(src_db: Path, dst_db: Path, assignment: str, student: str) -> None:
-    """Copy ``student``'s submission of ``assignment`` from ``src_db`` into ``dst_db``.
+@dataclass
+class KeptGrade:
+    """A grader's score or comment that :func:`merge_submission` kept over a regrade."""
+
+    notebook: str
+    grade_id: str
+    manual_score: float | None
+    extra_credit: float | None
+    comment: str | None
+    answer_changed: bool
+
+
+def merge_submission(
+    src_db: Path,
+    dst_db: Path,
+    assignment: str,
+    student: str,
+    *,
+    changed: set[tuple[str, str]] | frozenset = frozenset(),
+    timestamp=None,
+    extension=None,
+    late_penalty: float | None = None,
+) -> list[KeptGrade]:
+    """Copy ``student``'s automatic grading of ``assignment`` from ``src_db`` into ``dst_db``.
 
     Rows are matched by names (notebook, cell), so the two gradebooks only need the same
     assignment, not the same database ids. An earlier submission of the student in ``dst_db`` is
-    replaced.
+    updated in place, in one transaction: the automatic scores and comments are replaced, and
+    everything a grader entered (manual scores, extra credit, manual comments) is kept. For the
+    cells in ``changed`` (their answer differs from the one graded by hand, see
+    :mod:`.manual`) the grader's score is kept but the cell is marked as needing manual grading
+    again. ``timestamp`` (naive UTC), ``extension`` (a timedelta) and ``late_penalty`` (points,
+    spread over the notebooks by their maximum scores) are nbgrader's own submission fields.
+    Returns the grader's entries that were kept.
     """
-    from nbgrader.api import Gradebook, MissingEntry
+    from nbgrader.api import Comment, Grade, Gradebook, MissingEntry, SubmittedNotebook
 
     _scripts_on_path()
+    kept: list[KeptGrade] = []
     with (
         Gradebook("sqlite:///" + str(Path(src_db).resolve())) as src,
         Gradebook("sqlite:///" + str(Path(dst_db).resolve())) as dst,
     ):
         s_sub = src.find_submission(assignment, student)
-        s_student = s_sub.student
-        dst.update_or_create_student(
-            student,
-            first_name=s_student.first_name,
-            last_name=s_student.last_name,
-            email=s_student.email,
-        )
-        with contextlib.suppress(MissingEntry):
-            dst.remove_submission(assignment, student)
-        d_sub = dst.add_submission(assignment, student, timestamp=s_sub.timestamp)
-        d_sub.extension = s_sub.extension
+        try:
+            dst.find_student(student)
+        except MissingEntry:
+            s_student = s_sub.student
+            dst.add_student(
+                student,
+                first_name=s_student.first_name,
+                last_name=s_student.last_name,
+                email=s_student.email,
+            )
+        try:
+            d_sub = dst.find_submission(assignment, student)
+        except MissingEntry:
+            d_sub = dst.add_submission(assignment, student)
+        d_sub.timestamp = timestamp if timestamp is not None else s_sub.timestamp
+        if extension is not None:
+            d_sub.extension = extension
+        d_nbs = {nb.name: nb for nb in d_sub.notebooks}
+        for notebook in d_sub.assignment.notebooks:  # cells added to the assignment since
+            d_nb = d_nbs.get(notebook.name)
+            if d_nb is None:
+                d_nb = d_nbs[notebook.name] = SubmittedNotebook(notebook=notebook, assignment=d_sub)
+            have_g = {g.cell_id for g in d_nb.grades}
+            have_c = {c.cell_id for c in d_nb.comments}
+            for cell in [*notebook.grade_cells, *notebook.task_cells]:
+                if cell.id not in have_g:
+                    Grade(cell_id=cell.id, notebook=d_nb)
+            for cell in [*notebook.solution_cells, *notebook.task_cells]:
+                if cell.id not in have_c:
+                    Comment(cell_id=cell.id, notebook=d_nb)
+        dst.db.flush()
+        total_max = sum(nb.max_score for nb in d_sub.notebooks) or 1.0
         for s_nb in s_sub.notebooks:
-            d_nb = dst.find_submission_notebook(s_nb.name, assignment, student)
-            d_nb.flagged = s_nb.flagged
-            d_nb.late_submission_penalty = s_nb.late_submission_penalty
+            d_nb = d_nbs.get(s_nb.name)
+            if d_nb is None:
+                continue
+            d_grades = {g.name: g for g in d_nb.grades}
+            d_comments = {c.name: c for c in d_nb.comments}
+            d_nb.flagged = bool(s_nb.flagged)
+            if late_penalty is not None:
+                d_nb.late_submission_penalty = float(late_penalty) * d_nb.max_score / total_max
             for g in s_nb.grades:
-                d = dst.find_grade(g.name, s_nb.name, assignment, student)
-                d.auto_score, d.manual_score = g.auto_score, g.manual_score
-                d.extra_credit, d.needs_manual_grade = g.extra_credit, g.needs_manual_grade
+                d = d_grades.get(g.name)
+                if d is None:
+                    continue
+                d.auto_score = g.auto_score
+                graded_by_hand = d.manual_score is not None or d.extra_credit is not None
+                comment = d_comments.get(g.name)
+                has_comment = comment is not None and bool(comment.manual_comment)
+                if not graded_by_hand:
+                    d.needs_manual_grade = g.needs_manual_grade
+                else:
+                    again = (s_nb.name, g.name) in changed
+                    d.needs_manual_grade = bool(again)
+                    if again:
+                        d_nb.flagged = True
+                if graded_by_hand or has_comment:
+                    kept.append(
+                        KeptGrade(
+                            s_nb.name,
+                            g.name,
+                            d.manual_score,
+                            d.extra_credit,
+                            comment.manual_comment if has_comment else None,
+                            (s_nb.name, g.name) in changed,
+                        )
+                    )
             for cm in s_nb.comments:
-                d = dst.find_comment(cm.name, s_nb.name, assignment, student)
-                d.auto_comment, d.manual_comment = cm.auto_comment, cm.manual_comment
+                d = d_comments.get(cm.name)
+                if d is not None:
+                    d.auto_comment = cm.auto_comment
         dst.db.commit()
+    return kept
+
+
+def set_deadlines(
+    db: Path,
+    assignment: str,
+    *,
+    duedate=None,
+    penalties: dict[str, float] | None = None,
+    extensions: dict | None = None,
+    students: dict[str, dict] | None = None,
+) -> None:
+    """Write nbgrader's due date, late penalties (points), extensions and student names."""
+    from nbgrader.api import Gradebook, MissingEntry
+
+    _scripts_on_path()
+    with Gradebook("sqlite:///" + str(Path(db).resolve())) as gb:
+        a = gb.find_assignment(assignment)
+        if duedate is not None:
+            a.duedate = duedate
+        for sid, info in (students or {}).items():
+            try:
+                st = gb.find_student(sid)
+            except MissingEntry:
+                continue
+            for k, v in info.items():
+                if v and hasattr(st, k):
+                    setattr(st, k, v)
+        for sub in a.submissions:
+            sid = sub.student_id
+            if extensions is not None and sid in extensions:
+                sub.extension = extensions[sid]
+            if penalties is not None and sid in penalties:
+                total = sum(nb.max_score for nb in sub.notebooks) or 1.0
+                for nb in sub.notebooks:
+                    nb.late_submission_penalty = penalties[sid] * nb.max_score / total
+        gb.db.commit()
 
 
 # ---------------------------------------------------------------------------------------------

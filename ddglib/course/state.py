@@ -1,26 +1,54 @@
 """What a grading run has finished, so that an interrupted run picks up where it stopped.
 
 ``OUT/logs/state-<assignment>.json`` records, for every student whose results are in the output
-folder, a fingerprint of everything the result depends on: the student's files, the assignment's
-source folder, the course's nbgrader_config.py, the ddglib package (the reference and the test
-helpers) and the grading settings. A later ``ddg-course grade`` with the same inputs skips those
-students (so running it twice gives the same result, and a run stopped by Ctrl-C or ``kill``
-finishes the remaining students without regrading or losing the finished ones); a student
-whose files changed, or every student after the assignment or the settings changed, is graded
-again. The file is replaced atomically after each student's results are written.
+folder, a fingerprint of everything the result depends on (the student's files, the assignment's
+source folder, the course's nbgrader_config.py, the ddglib package and the grading settings),
+and the result itself: the automatic scores per cell, the status and message, when the work was
+handed in and from which entries, and a digest of every answer cell as it was graded. A later
+``ddg-course grade`` with the same inputs skips those students (so running it twice gives the
+same result, and a run stopped by Ctrl-C or ``kill`` finishes the remaining students without
+regrading or losing the finished ones); a student whose files changed, or every student after the
+assignment or the settings changed, is graded again.
+
+``grades.csv`` and ``tests.csv`` are made from these records and the gradebook (manual scores),
+never read back: a file overwritten by hand or by another tool is simply written again.
+
+Every file here is replaced atomically (written beside, then renamed), and :class:`OutputLock`
+lets one ``ddg-course`` command at a time write into an output folder.
 """
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import json
 import os
+import sys
 import time
 from pathlib import Path
 
-__all__ = ["GradingState", "settings_fingerprint", "files_fingerprint"]
+__all__ = [
+    "GradingState",
+    "OutputLock",
+    "settings_fingerprint",
+    "files_fingerprint",
+    "atomic_write_text",
+    "all_states",
+]
 
-VERSION = 1
+VERSION = 2
+
+
+def atomic_write_text(path: Path, text: str) -> None:
+    """Write ``path`` so that a reader sees the old file or the new one, never a part."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.name}.tmp{os.getpid()}")
+    with open(tmp, "w", encoding="utf-8", newline="") as fh:
+        fh.write(text)
+        fh.flush()
+        os.fsync(fh.fileno())
+    os.replace(tmp, path)
 
 
 def _hash_tree(h, folder: Path, suffixes: tuple[str, ...] | None = None) -> None:
@@ -59,7 +87,9 @@ class GradingState:
 
     def __init__(self, out: Path, assignment: str):
         self.path = Path(out) / "logs" / f"state-{assignment}.json"
+        self.assignment = assignment
         self.students: dict[str, dict] = {}
+        self.unmatched: list[dict] = []
         if self.path.exists():
             try:
                 data = json.loads(self.path.read_text(encoding="utf-8"))
@@ -67,17 +97,29 @@ class GradingState:
                 data = {}
             if data.get("version") == VERSION:
                 self.students = dict(data.get("students", {}))
+                self.unmatched = list(data.get("unmatched", []))
 
     def is_done(self, student_id: str, fingerprint: str) -> bool:
         entry = self.students.get(student_id)
         return bool(entry) and entry.get("fingerprint") == fingerprint
 
-    def mark(self, student_id: str, fingerprint: str, status: str, seconds: float) -> None:
+    def mark(
+        self,
+        student_id: str,
+        fingerprint: str,
+        status: str,
+        seconds: float,
+        result: dict | None = None,
+        **more,
+    ) -> None:
+        """Record a finished student (``result``: the row and cells; ``more``: answers, ...)."""
         self.students[student_id] = {
             "fingerprint": fingerprint,
             "status": status,
             "seconds": round(float(seconds), 2),
             "finished": time.strftime("%Y-%m-%dT%H:%M:%S"),
+            "result": result or {},
+            **more,
         }
         self.save()
 
@@ -86,10 +128,105 @@ class GradingState:
             self.save()
 
     def save(self) -> None:
-        self.path.parent.mkdir(parents=True, exist_ok=True)
-        tmp = self.path.with_suffix(f".tmp{os.getpid()}")
-        tmp.write_text(
-            json.dumps({"version": VERSION, "students": self.students}, indent=1, sort_keys=True),
-            encoding="utf-8",
+        data = {
+            "version": VERSION,
+            "assignment": self.assignment,
+            "students": self.students,
+            "unmatched": self.unmatched,
+        }
+        atomic_write_text(self.path, json.dumps(data, indent=1, sort_keys=True, default=str))
+
+
+def all_states(out: Path) -> dict[str, GradingState]:
+    """Every assignment graded into ``out``: assignment -> its state."""
+    states = {}
+    for path in sorted((Path(out) / "logs").glob("state-*.json")):
+        a = path.stem[len("state-") :]
+        states[a] = GradingState(out, a)
+    return states
+
+
+class OutputLock:
+    """One ``ddg-course`` command at a time in an output folder (``OUT/.ddg-course.lock``).
+
+    The lock is the operating system's (``flock`` on Linux and macOS, ``msvcrt.locking`` on
+    Windows), so it is released when the process ends in any way, ``kill -9`` included; the file
+    only says who holds it. A second command refuses with that information, or waits
+    (``wait=True``).
+    """
+
+    NAME = ".ddg-course.lock"
+
+    def __init__(self, out: Path, command: str, *, wait: bool = False, log=print):
+        self.path = Path(out) / self.NAME
+        self.command = command
+        self.wait = wait
+        self.log = log
+        self._fh = None
+
+    def _try(self, fh) -> bool:
+        if sys.platform == "win32":  # pragma: no cover - not exercised on Linux CI
+            import msvcrt
+
+            try:
+                msvcrt.locking(fh.fileno(), msvcrt.LK_NBLCK, 1)
+                return True
+            except OSError:
+                return False
+        import fcntl
+
+        try:
+            fcntl.flock(fh.fileno(), fcntl.LOCK_EX | fcntl.LOCK_NB)
+            return True
+        except BlockingIOError:
+            return False
+
+    def holder(self) -> str:
+        try:
+            info = json.loads(self.path.read_text(encoding="utf-8"))
+        except (OSError, ValueError):
+            return "another ddg-course command"
+        return (
+            f"`ddg-course {info.get('command', '?')}` (process {info.get('pid', '?')}, "
+            f"started {info.get('started', '?')})"
         )
-        os.replace(tmp, self.path)
+
+    def __enter__(self) -> OutputLock:
+        from .layout import CourseError
+
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        fh = open(self.path, "a+", encoding="utf-8")  # noqa: SIM115 (held until __exit__)
+        told = False
+        while not self._try(fh):
+            if not self.wait:
+                fh.close()
+                raise CourseError(
+                    f"{self.path.parent} is in use by {self.holder()}; wait until it has "
+                    "finished (or pass --wait to queue behind it)"
+                )
+            if not told:
+                self.log(f"waiting for {self.holder()} to finish with {self.path.parent} ...")
+                told = True
+            time.sleep(0.5)
+        fh.seek(0)
+        fh.truncate()
+        fh.write(
+            json.dumps(
+                {
+                    "command": self.command,
+                    "pid": os.getpid(),
+                    "started": time.strftime("%Y-%m-%d %H:%M:%S"),
+                }
+            )
+        )
+        fh.flush()
+        self._fh = fh
+        return self
+
+    def __exit__(self, *exc) -> None:
+        if self._fh is not None:
+            with contextlib.suppress(OSError):
+                self._fh.seek(0)
+                self._fh.truncate()
+            self._fh.close()  # closing releases the lock
+            self._fh = None
