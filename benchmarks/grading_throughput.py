@@ -10,8 +10,10 @@ would (sandboxed kernels, the integrity regrade, all cores) and prints the figur
 
 It checks what it measured: every submission has a row of grades.csv, the correct ones score
 full automatic points and none of them is flagged (a typical mistake may be: the regrade is
-stricter than the notebook with code that delegates to ddglib). Nothing is written into the
-repository (a temporary folder, or ``--out``).
+stricter than the notebook with code that delegates to ddglib). Then it runs the same command
+once more, without ``--force``: with nothing new to grade that run only reads the state and the
+gradebook and rewrites the tables, and its time is the fixed cost of a command. Nothing is
+written into the repository (a temporary folder, or ``--out``).
 """
 
 from __future__ import annotations
@@ -75,11 +77,13 @@ def main(argv=None) -> int:
         kinds = make_class(args.assignment, args.n, subs)
         made = time.perf_counter() - t0
         cmd = [sys.executable, "-m", "ddglib.course.cli", "--course", str(ROOT), "grade"]
-        cmd += [args.assignment, str(subs), "--out", str(out), "--no-progress", "--force"]
+        cmd += [args.assignment, str(subs), "--out", str(out), "--no-progress"]
         if args.jobs:
             cmd += ["--jobs", str(args.jobs)]
         if args.no_regrade:
             cmd.append("--no-regrade")
+        again = list(cmd)
+        cmd.append("--force")
         cpu0 = _children_cpu()
         t1 = time.perf_counter()
         proc = subprocess.run(cmd, capture_output=True, text=True)
@@ -88,6 +92,10 @@ def main(argv=None) -> int:
         if proc.returncode != 0:
             print(proc.stdout[-4000:], proc.stderr[-4000:], sep="\n")
             return 1
+        t2 = time.perf_counter()
+        second = subprocess.run(again, capture_output=True, text=True)
+        nothing_new = time.perf_counter() - t2
+        kept = f"{len(kinds)} student(s) already graded" in second.stdout + second.stderr
         with (out / "grades.csv").open(newline="") as fh:
             rows = {r["student_id"]: r for r in csv.DictReader(fh)}
         auto_max = max(float(r["auto_max_score"]) for r in rows.values())
@@ -116,12 +124,16 @@ def main(argv=None) -> int:
         print(f"CPU time (children)   {cpu:.1f} s (processes reaped by the grader)")
         print(f"throughput            {per_min:.1f} submissions per minute")
         print(f"100 submissions in    {100 * seconds / args.n / 60:.1f} min (target: under 5)")
+        print(
+            f"nothing new to grade  {nothing_new:.1f} s (the same command again; "
+            f"{'every student kept' if kept else 'NOT every student kept'})"
+        )
         statuses: dict[str, int] = {}
         for r in rows.values():
             statuses[r["status"]] = statuses.get(r["status"], 0) + 1
         print(f"statuses              {statuses}")
         print(f"flagged               {len(flagged)} ({', '.join(flagged_kinds) or 'none'})")
-        ok = not missing and not wrong and not flagged_correct
+        ok = not missing and not wrong and not flagged_correct and kept and second.returncode == 0
         problems = (
             f"missing {missing[:5]}, not full {wrong[:5]}, "
             f"correct but flagged {flagged_correct[:5]}"

@@ -6,7 +6,6 @@
 from __future__ import annotations
 
 import copy
-import zipfile
 from pathlib import Path
 
 import nbformat
@@ -15,7 +14,6 @@ import pytest
 from ddglib.course import notebooks as nbs
 from ddglib.course.layout import Course, CourseError
 from ddglib.course.preprocessors import HideHiddenTests, strip_hidden_tests
-from ddglib.course.submissions import discover
 
 ROOT = Path(__file__).resolve().parents[1]
 COURSE = Course(ROOT)
@@ -23,57 +21,9 @@ A = "03_discrete_curves"
 NB = "discrete_curves"
 
 
-def _touch(path: Path, text: str = "{}") -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(text)
-
-
 # ---------------------------------------------------------------------------------------------
-# finding submissions
+# the course (finding submissions: test_course_intake.py)
 # ---------------------------------------------------------------------------------------------
-
-
-def test_discover_layouts(tmp_path):
-    subs = tmp_path / "subs"
-    _touch(subs / "alice" / f"{NB}.ipynb")
-    _touch(subs / "bob" / A / f"{NB}.ipynb")
-    _touch(subs / "carol" / f"{NB} (2).ipynb")
-    _touch(subs / "dave" / "notes.txt")
-    _touch(subs / "bad name!" / f"{NB}.ipynb")
-    _touch(subs / "stray.ipynb")
-    (subs / ".ipynb_checkpoints").mkdir()
-    found, notes = discover(subs, A, [NB], tmp_path / "work")
-    by = {f.student_id: f for f in found}
-    assert sorted(by) == ["alice", "bad name!", "bob", "carol", "dave"]
-    assert by["alice"].files[NB].name == f"{NB}.ipynb"
-    assert by["bob"].files[NB].parent.name == A
-    assert by["carol"].files[NB].name == f"{NB} (2).ipynb" and "renamed" in by["carol"].notes[0]
-    assert by["dave"].files == {} and "no discrete_curves.ipynb" in by["dave"].notes[0]
-    assert not by["bad name!"].valid_id and by["alice"].valid_id
-    assert any("stray.ipynb" in n for n in notes)
-
-
-def test_discover_zip_with_enclosing_folder_and_unsafe_entries(tmp_path):
-    z = tmp_path / "class.zip"
-    with zipfile.ZipFile(z, "w") as zf:
-        zf.writestr(f"export/alice/{NB}.ipynb", "{}")
-        zf.writestr(f"export/bob/{NB}.ipynb", "{}")
-        zf.writestr(f"../evil/{NB}.ipynb", "{}")
-        zf.writestr(f"__MACOSX/alice/._{NB}.ipynb", "")
-    found, _ = discover(z, A, [NB], tmp_path / "work")
-    assert [f.student_id for f in found] == ["alice", "bob"]
-    assert not (tmp_path / "evil").exists()
-
-
-def test_discover_instructor_mistakes(tmp_path):
-    with pytest.raises(CourseError, match="does not exist"):
-        discover(tmp_path / "missing", A, [NB], tmp_path)
-    (tmp_path / "empty").mkdir()
-    with pytest.raises(CourseError, match="no student folders"):
-        discover(tmp_path / "empty", A, [NB], tmp_path)
-    _touch(tmp_path / "notazip.zip", "plain text")
-    with pytest.raises(CourseError, match="neither a folder"):
-        discover(tmp_path / "notazip.zip", A, [NB], tmp_path)
 
 
 def test_course_layout():
@@ -83,6 +33,25 @@ def test_course_layout():
     with pytest.raises(CourseError, match="unknown assignment 'nope'; the course has: "):
         COURSE.require("nope")
     assert COURSE.settings["timeout"] == 30
+
+
+def test_course_settings_read_without_running_the_config(tmp_path):
+    """The literal reading of nbgrader_config.py agrees with traitlets', and steps aside for a
+    config it cannot read without running it."""
+    from ddglib.course.layout import _literal_settings
+    from ddglib.course.nbgrader_glue import load_config_values, write_course_config
+
+    assert _literal_settings(COURSE.config_file) == load_config_values(COURSE.config_file)
+    write_course_config(tmp_path, COURSE.config_file, timeout=12)
+    out_config = tmp_path / "nbgrader_config.py"
+    assert _literal_settings(out_config) == load_config_values(out_config)
+    assert _literal_settings(out_config)["timeout"] == 12
+    computed = tmp_path / "computed.py"
+    computed.write_text("c = get_config()\nc.Execute.timeout = 10 * 3\n")
+    assert _literal_settings(computed) is None
+    nested = tmp_path / "nested.py"
+    nested.write_text("c = get_config()\nif True:\n    c.CourseDirectory.source_directory = 'x'\n")
+    assert _literal_settings(nested) is None
 
 
 # ---------------------------------------------------------------------------------------------

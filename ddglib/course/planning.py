@@ -181,7 +181,7 @@ def _decide(plan: Plan, roster, requested: set[str] | None, force: bool, log) ->
                 plan.kept.append(sid)
                 continue
             result = _direct_result(plan, f, status, message)
-            state.mark(sid, fp, status, 0.0, result=result)
+            state.mark(sid, fp, status, 0.0, result=result, settings=plan.settings_fp)
             _write_notice(plan, sid, result)
             plan.decided.append(sid)
             continue
@@ -199,7 +199,7 @@ def _decide(plan: Plan, roster, requested: set[str] | None, force: bool, log) ->
             continue
         fp = files_fingerprint(plan.settings_fp, sid, {})
         result = _direct_result(plan, None, MISSING, "nothing handed in")
-        state.mark(sid, fp, MISSING, 0.0, result=result)
+        state.mark(sid, fp, MISSING, 0.0, result=result, settings=plan.settings_fp)
         _write_notice(plan, sid, result)
         plan.decided.append(sid)
 
@@ -339,7 +339,10 @@ def run_grading(
             )
             requested = _requested(students, roster_obj, plan)
             _decide(plan, roster_obj, requested, force, log)
-            plan.state.unmatched = [asdict(u) for u in disc.unmatched]
+            source = str(submissions.resolve())
+            plan.state.unmatched = [
+                u for u in plan.state.unmatched if u.get("source") != source
+            ] + [{**asdict(u), "source": source} for u in disc.unmatched]
             plan.state.save()
             if plan.kept:
                 log(
@@ -349,9 +352,19 @@ def run_grading(
             if plan.not_here:
                 log(
                     f"{len(plan.not_here)} student(s) graded earlier are not in these "
-                    f"submissions: their results stand ({', '.join(plan.not_here[:8])}"
-                    + (", ..." if len(plan.not_here) > 8 else "")
-                    + ")"
+                    f"submissions: their results stand ({_some(plan.not_here)})"
+                )
+            stale = [
+                sid
+                for sid in plan.not_here
+                if plan.state.students[sid].get("settings") not in (None, plan.settings_fp)
+                and plan.state.students[sid].get("status") != MISSING
+            ]
+            if stale:
+                log(
+                    f"NOTE: {len(stale)} of them were graded with an earlier version of the "
+                    f"assignment or other settings ({_some(stale)}): grade the submissions they "
+                    "came from again to update them"
                 )
             graded: list[str] = []
             if plan.to_grade:
@@ -366,6 +379,7 @@ def run_grading(
                         res.seconds,
                         result=result,
                         answers=answers,
+                        settings=plan.settings_fp,
                     )
                     graded.append(res.student_id)
                     write_tables(out)
@@ -381,7 +395,7 @@ def run_grading(
                     regrade=regrade,
                     limits=limits,
                 )
-            changes = bool(plan.to_grade) or term_changed or roster_obj is not None
+            changes = bool(plan.to_grade) or term_changed or roster is not None
             rows = _finish(plan, roster_obj, due_at, changes)
     finally:
         if keep_work:
@@ -390,6 +404,10 @@ def run_grading(
         else:
             shutil.rmtree(work_root, ignore_errors=True)
     return RunResult(out, assignment, rows, graded, plan)
+
+
+def _some(ids: list[str], n: int = 8) -> str:
+    return ", ".join(ids[:n]) + (", ..." if len(ids) > n else "")
 
 
 def _result_dict(res, found: Found, plan: Plan) -> dict:

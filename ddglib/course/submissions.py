@@ -63,6 +63,7 @@ _MOODLE = re.compile(
 _CANVAS = re.compile(
     r"\A(?P<name>[a-z][a-z0-9]*)_(?P<late>LATE_|late_)?(?P<uid>\d+)_(?P<aid>\d+)_(?P<file>.+)\Z"
 )
+_CONTROL = re.compile(r"[\x00-\x1f\x7f-\x9f]")
 _COPY_SUFFIX = re.compile(r"(?:-\d+| \(\d+\)|_\d+)\Z")  # Canvas "-1", browsers " (1)"
 
 
@@ -165,10 +166,11 @@ def unpack(
                 target.parent.mkdir(parents=True, exist_ok=True)
                 with zf.open(info) as src, open(target, "xb") as out:
                     shutil.copyfileobj(src, out)
-            except (FileExistsError, NotADirectoryError, IsADirectoryError) as err:
+            except (FileExistsError, NotADirectoryError, IsADirectoryError):
+                file_above = any(p.is_file() for p in target.parents)
                 what = (
                     "it is both a file and a folder in the zip"
-                    if not isinstance(err, FileExistsError) or target.is_dir()
+                    if file_above or target.is_dir()
                     else "it occurs twice in the zip"
                 )
                 bad.append((info.filename, f"{info.filename} could not be unpacked: {what}"))
@@ -221,8 +223,13 @@ def _is_student_folder(folder: Path, assignment: str) -> bool:
     """Whether ``folder`` holds a submission itself (rather than enclosing student folders)."""
     if (folder / assignment).is_dir() or (folder / "timestamp.txt").is_file():
         return True
-    if any(p.suffix == ".ipynb" for p in folder.iterdir() if p.is_file()):
-        return True
+    for p in folder.iterdir():
+        if (
+            p.is_file()
+            and p.suffix == ".ipynb"
+            and not (_MOODLE.match(p.name) or _CANVAS.match(p.name))
+        ):
+            return True
     return bool(_INBOUND.match(folder.name) or _MOODLE.match(folder.name))
 
 
@@ -583,6 +590,8 @@ def _student_of(c: _Candidate, roster) -> tuple[str | None, str]:
         "notebook": "the notebook",
     }[c.kind]
     who = f"{what} {c.key!r}" + (f" (LMS id {c.lms_id})" if c.lms_id else "")
+    if _CONTROL.search(c.key):
+        return None, f"{who}: the name contains a control character (not a usable name)"
     if roster is not None:
         names = [c.key, *c.alt]
         if c.kind == "notebook" and "_" in c.key:

@@ -84,7 +84,7 @@ TESTS_COLUMNS = [
     "flag",
     "regrade_message",
 ]
-UNMATCHED_COLUMNS = ["assignment", "entry", "reason"]
+UNMATCHED_COLUMNS = ["assignment", "entry", "reason", "source"]
 ANSWER_CHANGED = "answer changed, grade again"
 
 
@@ -242,7 +242,12 @@ def write_tables(out: Path) -> dict[str, dict]:
     grades = [c.row for a in sorted(rows) for c in rows[a].values()]
     tests = [t for a in sorted(rows) for c in rows[a].values() for t in c.tests]
     unmatched = [
-        {"assignment": a, "entry": u.get("entry", ""), "reason": u.get("reason", "")}
+        {
+            "assignment": a,
+            "entry": u.get("entry", ""),
+            "reason": u.get("reason", ""),
+            "source": u.get("source", ""),
+        }
         for a, st in sorted(states.items())
         for u in st.unmatched
     ]
