@@ -155,6 +155,7 @@ def _parser() -> argparse.ArgumentParser:
     e.add_argument(
         "--assignment", nargs="+", metavar="ASSIGNMENT", help="only these (default: all graded)"
     )
+    e.add_argument("--wait", action="store_true", help="wait for another command using OUT")
     e.add_argument(
         "--lms-name",
         nargs="+",
@@ -309,6 +310,7 @@ def _export(course, args) -> int:
         roster=load_roster(args.roster, out),
         assignments=args.assignment,
         lms_names=names,
+        wait=args.wait,
     )
     n = len(done["table"])
     print(

@@ -29,7 +29,7 @@ import io
 from pathlib import Path
 
 from .layout import CourseError
-from .state import all_states, atomic_write_text
+from .state import OutputLock, all_states, atomic_write_text
 from .tables import MISSING, class_rows
 
 __all__ = ["export_grades", "FILES"]
@@ -54,6 +54,7 @@ def export_grades(
     roster=None,
     assignments: list[str] | None = None,
     lms_names: dict[str, str] | None = None,
+    wait: bool = False,
 ) -> dict:
     """Write the three files into ``dest`` (default ``out/export``); return what was written.
 
@@ -62,9 +63,14 @@ def export_grades(
     """
     out = Path(out)
     dest = Path(dest) if dest else out / "export"
-    states = all_states(out)
-    if not states:
+    if not all_states(out):
         raise CourseError(f"nothing has been graded into {out} (no logs/state-*.json)")
+    with OutputLock(out, "export", wait=wait):
+        return _export(out, dest, roster, assignments, lms_names)
+
+
+def _export(out: Path, dest: Path, roster, assignments, lms_names) -> dict:
+    states = all_states(out)
     names = sorted(states) if not assignments else list(assignments)
     unknown = [a for a in names if a not in states]
     if unknown:

@@ -8,14 +8,18 @@ there in a child process with a wall-clock limit, the notebook's kernel in the s
 the student's code again in a sandboxed worker and checks every test cell outside the student's
 process; :mod:`.integrity` keeps the lower score of each cell and flags disagreements, and
 feedback is generated after that. The main process merges each student's results into the output
-folder, which is itself an nbgrader course, as they arrive (``--jobs`` students at a time)::
+folder, which is itself an nbgrader course, as they arrive (``--jobs`` students at a time),
+keeping what graders entered in its gradebook (:func:`.nbgrader_glue.merge_submission`). The run
+around it (finding the submissions, the roster, who is graded again, deadlines) is
+:mod:`.planning`; the tables are made by :mod:`.tables`::
 
     OUT/grades.csv                       one row per (student, assignment)
     OUT/tests.csv                        one row per graded cell
+    OUT/unmatched.csv                    entries of SUBMISSIONS that are nobody's graded work
     OUT/feedback/<student>/<assignment>/<notebook>.html   for the student (no hidden tests)
     OUT/gradebook.db                     the class's nbgrader gradebook
     OUT/submitted/, OUT/autograded/      instructor only (autograded notebooks hold hidden tests)
-    OUT/source/, OUT/release/, OUT/nbgrader_config.py, OUT/logs/
+    OUT/source/, OUT/release/, OUT/nbgrader_config.py, OUT/logs/, OUT/backups/
 
 One broken submission never stops the others: its row says what went wrong, and a kernel that
 dies costs only the cells it could not run (the regrade scores those). ``OUT/logs/state-*.json``
@@ -497,12 +501,20 @@ def run_jobs(
 class _Output:
     """The output folder: an nbgrader course that collects every student's results."""
 
-    def __init__(self, out: Path, course: Course, assignment: str, template: Path, timeout):
+    def __init__(
+        self, out: Path, course: Course, assignment: str, template: Path, timeout, stamp: str = ""
+    ):
         self.out = Path(out)
         self.assignment = assignment
         self.out.mkdir(parents=True, exist_ok=True)
         (self.out / "logs").mkdir(exist_ok=True)
         glue.write_course_config(self.out, course.config_file, timeout=timeout)
+        # the assignment in the folder's gradebook is up to date when it was generated from the
+        # same source and settings (``stamp``): nbgrader's generate_assignment is then skipped
+        done = self.out / "logs" / f"generated-{assignment}"
+        db = self.out / "gradebook.db"
+        if stamp and db.exists() and done.is_file() and done.read_text() == stamp:
+            return
         for step in ("source", "release"):
             target = self.out / step / assignment
             if target.exists():
@@ -516,6 +528,8 @@ class _Output:
                 f"could not update the assignment {assignment} in {db} (see "
                 f"{self.out / 'logs' / 'generate.log'})"
             )
+        if stamp:
+            done.write_text(stamp)
 
     def answers_before(self, sid: str, answers: dict[str, set[str]]) -> dict[str, str] | None:
         """Digests of the answers last graded into the folder (before they are replaced)."""
@@ -617,7 +631,8 @@ def grade_jobs(
         "limits": limits.to_dict(),
         "exclude": sorted({str(course.root.resolve()), str(Path(out).resolve())}),
     }
-    template = prepare_template(course, assignment, work_root / "_template", timeout=timeout)
+    stamp = _stamp(plan.settings_fp)
+    template = _template(plan, stamp)
     regrade_settings = None
     if regrade:
         rplan = rg.load_plan(course.source / assignment, assignment, cell_time_limit=timeout)
@@ -629,7 +644,7 @@ def grade_jobs(
     if has_submissions(db, assignment):
         copy = backup(db, Path(out) / "backups", assignment)
         log(f"gradebook backed up to {copy} before grading again")
-    output = _Output(out, course, assignment, template, timeout)
+    output = _Output(out, course, assignment, template, timeout, stamp)
     found_by_id = {f.student_id: f for f in plan.to_grade}
     jobs = []
     for f in plan.to_grade:
@@ -686,6 +701,35 @@ def grade_jobs(
         )
         raise
     bar.close()
+
+
+def _stamp(settings_fp: str) -> str:
+    import nbgrader
+
+    return f"{settings_fp} nbgrader {nbgrader.__version__}"
+
+
+def _template(plan, stamp: str) -> Path:
+    """The assignment's template course (source, generated release, a fresh gradebook).
+
+    Kept in ``OUT/logs/template-<assignment>`` with the source and settings it was made from,
+    so that a later run with the same ones does not generate it again (seconds per run).
+    """
+    cache = Path(plan.out) / "logs" / f"template-{plan.assignment}"
+    marker = cache / "made-from"
+    ok = (cache / "gradebook.db").is_file() and (cache / "release" / plan.assignment).is_dir()
+    if ok and marker.is_file() and marker.read_text() == stamp:
+        return cache
+    fresh = prepare_template(
+        plan.course, plan.assignment, plan.work_root / "_template", timeout=plan.timeout
+    )
+    new = cache.with_name(f"{cache.name}.new{os.getpid()}")
+    shutil.rmtree(new, ignore_errors=True)
+    shutil.copytree(fresh, new)
+    (new / "made-from").write_text(stamp)
+    shutil.rmtree(cache, ignore_errors=True)
+    os.replace(new, cache)
+    return fresh
 
 
 def grade_class(

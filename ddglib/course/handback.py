@@ -9,6 +9,7 @@ afterwards, so ``grades.csv`` shows the manual scores too.
 
 from __future__ import annotations
 
+import sys
 from pathlib import Path
 
 from .layout import Course, CourseError
@@ -25,12 +26,15 @@ def regenerate_feedback(
     *,
     students: list[str] | None = None,
     wait: bool = False,
+    progress: bool | None = None,
     log=print,
 ) -> dict:
     """Publish the feedback of every graded student (or of ``students``) of ``assignment``.
 
     Returns ``{"published": [...], "notes": {student: [...]}, "rows": {student: Composed}}``.
     """
+    from tqdm.auto import tqdm
+
     from . import notebooks as nbs
     from .feedback import publish_feedback
 
@@ -57,7 +61,9 @@ def regenerate_feedback(
         for p in sources + course.source_notebooks(assignment):
             secrets |= nbs.secret_lines(nbs.read(p))["hidden test"]
         notes = {}
-        for sid in graded:
+        bar = tqdm(graded, desc=f"feedback {assignment}", unit="student", file=sys.stderr,
+                   disable=not (sys.stderr.isatty() if progress is None else progress))  # fmt: skip
+        for sid in bar:
             said = publish_feedback(out, assignment, sid, sorted(secrets))
             if said:
                 notes[sid] = said

@@ -25,7 +25,7 @@ from pathlib import Path
 
 from .deadlines import LatePolicy, TermSettings, parse_time
 from .layout import Course, CourseError, id_problem
-from .manual import answer_digests, solution_ids
+from .manual import solution_ids
 from .notices import problem_page, scrub_paths
 from .state import (
     GradingState,
@@ -428,10 +428,6 @@ def _result_dict(res, found: Found, plan: Plan) -> dict:
         "timestamp_source": found.timestamp_source,
         "entries": list(found.entries),
     }
-
-
-def answers_of(found: Found, plan: Plan) -> dict[str, str]:
-    return answer_digests(found.files, plan.answers)
 
 
 def _finish(plan: Plan, roster, due_at: datetime | None, changes: bool) -> dict:

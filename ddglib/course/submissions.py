@@ -79,7 +79,6 @@ class Found:
     timestamp: datetime | None = None  # naive UTC
     timestamp_source: str = ""
     problem: str = ""  # set: the submission cannot be graded (status invalid), and why
-    valid_id: bool = True
 
 
 @dataclass
@@ -397,7 +396,9 @@ def _assign_notebooks(
             pick = group[0]
             found.files[name] = pick.path
             used.add(pick.path)
-            if pick.shown != f"{name}.ipynb" and pick.shown != f"{assignment}/{name}.ipynb":
+            plain = {f"{d}{name}.ipynb" for d in ("", f"{assignment}/", f"{cand.key}/")}
+            plain.add(f"{cand.key}/{assignment}/{name}.ipynb")
+            if pick.shown not in plain:
                 found.notes.append(f"graded {pick.shown} as {name}.ipynb")
             if len(group) > 1:
                 found.notes.append(

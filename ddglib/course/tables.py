@@ -175,7 +175,7 @@ def compose(
     late = lateness(submitted, due, ext, policy)
     penalty = min(auto + manual, late.fraction * max_score)
     messages = [result.get("message", "")]
-    if due is not None and submitted is None and result.get("status") != MISSING:
+    if due is not None and submitted is None and result.get("status") not in (MISSING, INVALID):
         messages.append("no submission time known: counted as on time")
     flags = [result.get("flag", "")]
     if again:
