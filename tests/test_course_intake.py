@@ -396,3 +396,33 @@ def test_grade_refuses_an_output_folder_in_use(tmp_path, books, capsys):
     assert f"{out} is in use by `ddg-course grade 03_discrete_curves` (process " in err
     assert "pass --wait to queue behind it" in err
     assert not (out / "grades.csv").exists()
+
+
+def test_an_output_folder_of_the_earlier_format_keeps_its_rows(tmp_path):
+    """A state without results (the first format) takes them from the tables of that time."""
+    from ddglib.course.state import GradingState
+    from ddglib.course.tables import write_tables
+
+    _put(
+        tmp_path / "logs" / f"state-{A}.json",
+        json.dumps({"version": 1, "students": {"alice": {"fingerprint": "f", "status": "graded"}}}),
+    )
+    _put(
+        tmp_path / "grades.csv",
+        "student_id,assignment,score,max_score,auto_score,auto_max_score,manual_max_score,"
+        "needs_manual_grading,status,message,notebook_auto_score,regrade_auto_score,flag\n"
+        f"alice,{A},14,20,14,16,4,yes,graded,,14,14,\n",
+    )
+    _put(
+        tmp_path / "tests.csv",
+        "student_id,assignment,notebook,grade_id,kind,score,max_score,notebook_score,"
+        "regrade_score,regrade_status,flag,regrade_message\n"
+        f"alice,{A},{NB},test_turning_angles,auto,3,3,3,3,pass,,\n"
+        f"alice,{A},{NB},test_turning_number,auto,0,2,0,0,fail,,wrong\n"
+        f"alice,{A},{NB},written_scaling,manual,0,2,,,,,\n",
+    )
+    state = GradingState(tmp_path, A)
+    assert not state.is_done("alice", "f")  # graded again by the next run
+    row = write_tables(tmp_path)[A]["alice"].row
+    assert (row["auto_score"], row["score"], row["needs_manual_grading"]) == ("3", "3", "yes")
+    assert row["status"] == "graded"

@@ -43,7 +43,8 @@ def _parser() -> argparse.ArgumentParser:
     g.add_argument(
         "submissions",
         metavar="SUBMISSIONS",
-        help="folder with one subfolder per student (<student_id>/<notebook>.ipynb), or its zip",
+        help="the submissions, a folder or a zip: one folder or zip per student, nbgrader's "
+        "exchange inbound/ or submitted/ folder, or a Moodle or Canvas bulk download",
     )
     g.add_argument(
         "--out",

@@ -98,6 +98,8 @@ class GradingState:
             if data.get("version") == VERSION:
                 self.students = dict(data.get("students", {}))
                 self.unmatched = list(data.get("unmatched", []))
+            elif data.get("version") == 1:
+                self.students = _from_version_1(Path(out), assignment, data.get("students", {}))
 
     def is_done(self, student_id: str, fingerprint: str) -> bool:
         entry = self.students.get(student_id)
@@ -135,6 +137,66 @@ class GradingState:
             "unmatched": self.unmatched,
         }
         atomic_write_text(self.path, json.dumps(data, indent=1, sort_keys=True, default=str))
+
+
+def _from_version_1(out: Path, assignment: str, students: dict) -> dict[str, dict]:
+    """A state written before results were kept in it: the results come from the tables of
+    that time, so that their rows stay until the students are graded again (the fingerprints
+    no longer match, so the next run grades them)."""
+    import csv
+
+    def rows(name):
+        path = out / name
+        if not path.exists():
+            return []
+        with path.open(newline="", encoding="utf-8") as fh:
+            return [r for r in csv.DictReader(fh) if r.get("assignment") == assignment]
+
+    def num(v):
+        return float(v) if v not in ("", None) else None
+
+    grades = {r["student_id"]: r for r in rows("grades.csv")}
+    cells: dict[str, list] = {}
+    for t in rows("tests.csv"):
+        cells.setdefault(t["student_id"], []).append(
+            {
+                "notebook": t["notebook"],
+                "grade_id": t["grade_id"],
+                "kind": t.get("kind", "auto"),
+                "score": num(t.get("score")) or 0.0,
+                "max_score": num(t.get("max_score")) or 0.0,
+                "needs_manual_grade": t.get("kind") == "manual",
+                "notebook_score": num(t.get("notebook_score")),
+                "regrade_score": num(t.get("regrade_score")),
+                "regrade_status": t.get("regrade_status", ""),
+                "flag": t.get("flag", ""),
+                "regrade_message": t.get("regrade_message", ""),
+            }
+        )
+    out_students = {}
+    for sid, entry in students.items():
+        r = grades.get(sid)
+        if r is None or "status" not in r:
+            continue
+        out_students[sid] = {
+            **entry,
+            "fingerprint": "version 1",
+            "result": {
+                "status": r["status"],
+                "message": r.get("message", ""),
+                "flag": r.get("flag", ""),
+                "auto_max_score": num(r.get("auto_max_score")) or 0.0,
+                "manual_max_score": num(r.get("manual_max_score")) or 0.0,
+                "notebook_auto_score": num(r.get("notebook_auto_score")),
+                "regrade_auto_score": num(r.get("regrade_auto_score")),
+                "in_gradebook": sid in cells,
+                "cells": cells.get(sid, []),
+                "submitted_at": "",
+                "timestamp_source": "",
+                "entries": [],
+            },
+        }
+    return out_students
 
 
 def all_states(out: Path) -> dict[str, GradingState]:
