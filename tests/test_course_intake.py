@@ -426,3 +426,23 @@ def test_an_output_folder_of_the_earlier_format_keeps_its_rows(tmp_path):
     row = write_tables(tmp_path)[A]["alice"].row
     assert (row["auto_score"], row["score"], row["needs_manual_grading"]) == ("3", "3", "yes")
     assert row["status"] == "graded"
+
+
+def test_links_are_not_followed_and_class_zips_are_not_students(tmp_path, books):
+    subs = tmp_path / "subs"
+    secret = _put(tmp_path / "elsewhere" / f"{NB}.ipynb", books["ex3"])
+    (subs / "mallory").mkdir(parents=True)
+    (subs / "mallory" / f"{NB}.ipynb").symlink_to(secret)  # points at a file only graders read
+    (subs / "trent").symlink_to(secret.parent, target_is_directory=True)
+    _put(subs / "alice" / f"{NB}.ipynb", books["ex3"])
+    _zip(
+        subs / "export.zip",
+        {f"{s}/{NB}.ipynb": books["ex3"] for s in ("bob", "carol", "dave")},
+    )
+    disc = discover(subs, A, [NB], tmp_path / "work", known=KNOWN)
+    by = {f.student_id: f for f in disc.found}
+    why = {u.entry: u.reason for u in disc.unmatched}
+    assert by["mallory"].files == {}
+    assert "a symbolic link, not followed: discrete_curves.ipynb" in by["mallory"].notes
+    assert why["trent"] == "a symbolic link: not followed"
+    assert why["export.zip"].startswith("a zip of several students' work: grade it on its own")

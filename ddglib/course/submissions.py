@@ -232,6 +232,24 @@ def _is_student_folder(folder: Path, assignment: str) -> bool:
     return bool(_INBOUND.match(folder.name) or _MOODLE.match(folder.name))
 
 
+def _looks_like_a_class(folder: Path, assignment: str) -> bool:
+    """A zip that holds LMS or exchange entries, or three or more folders with notebooks."""
+    root = folder
+    for _ in range(3):  # through enclosing folders
+        kids = [p for p in root.iterdir() if not _is_system(p.name)]
+        if len(kids) == 1 and kids[0].is_dir() and not _is_student_folder(kids[0], assignment):
+            root = kids[0]
+        else:
+            break
+    with_books = 0
+    for p in root.iterdir():
+        if _MOODLE.match(p.name) or _CANVAS.match(p.name) or _INBOUND.match(p.name):
+            return True
+        if p.is_dir() and not p.is_symlink() and next(p.rglob("*.ipynb"), None) is not None:
+            with_books += 1
+    return with_books >= 3
+
+
 def _read_timestamp(folder: Path) -> datetime | None:
     from .deadlines import parse_time
 
@@ -256,6 +274,8 @@ def _classify(
     name = path.name
     if _is_system(name):
         return None, Unmatched(label, "a system or hidden file, not a submission")
+    if path.is_symlink():
+        return None, Unmatched(label, "a symbolic link: not followed")
     if path.is_dir():
         m = _INBOUND.match(name)
         if m:
@@ -311,6 +331,12 @@ def _classify(
         return cand, None
     if path.suffix.lower() == ".zip":
         folder, problem, _ = unzip(path, label)
+        if folder is not None and _looks_like_a_class(folder, assignment):
+            return None, Unmatched(
+                label,
+                "a zip of several students' work: grade it on its own "
+                f"(ddg-course grade {assignment} {path.name} ...)",
+            )
         cand = _Candidate(label, path.stem, "zip", folders=[folder] if folder else [])
         cand.problem = problem
         return cand, None
@@ -340,7 +366,7 @@ def _grade_ids_of(path: Path) -> set[str] | None:
         return None
 
 
-def _notebooks_in(cand: _Candidate, skip_dirs: set[str]) -> list[_Notebook]:
+def _notebooks_in(cand: _Candidate, skip_dirs: set[str], links: list[str]) -> list[_Notebook]:
     found = []
     for folder in cand.folders:
         stack = [(folder, 0)]
@@ -348,6 +374,9 @@ def _notebooks_in(cand: _Candidate, skip_dirs: set[str]) -> list[_Notebook]:
             here, depth = stack.pop()
             for p in _entries(here):
                 if _is_system(p.name):
+                    continue
+                if p.is_symlink():  # never followed: it could point at anything the grader reads
+                    links.append(str(p.relative_to(folder)))
                     continue
                 if p.is_dir():
                     if depth < MAX_DEPTH and p.name not in skip_dirs:
@@ -377,7 +406,9 @@ def _assign_notebooks(
     known: dict[str, set[str]],
 ) -> None:
     others = {a for a in known if a != assignment}
-    books = _notebooks_in(cand, others)
+    links: list[str] = []
+    books = _notebooks_in(cand, others, links)
+    found.notes += [f"a symbolic link, not followed: {name}" for name in links]
     in_folder = [b for b in books if f"/{assignment}/" in f"/{b.shown}"]
     pool = in_folder or books
 
