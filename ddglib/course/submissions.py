@@ -527,9 +527,8 @@ def discover(
     candidates: list[_Candidate] = []
     unmatched: list[Unmatched] = []
     for entry in _entries(root):
-        cand, um = _classify(
-            entry, label + entry.name + ("/" if entry.is_dir() else ""), assignment, unzip
-        )
+        folder = entry.is_dir() and not entry.is_symlink()
+        cand, um = _classify(entry, label + entry.name + ("/" if folder else ""), assignment, unzip)
         if um is not None:
             unmatched.append(um)
         if cand is not None:
