@@ -392,8 +392,11 @@ def term(tmp_path_factory):
     seen["nothing-new-seconds"] = time.monotonic() - t0
     seen["nothing-new-same"] = (t.out / "grades.csv").read_bytes() == grades_bytes
     (t.out / "grades.csv").write_text("student_id,score\nalice,0\n")  # as `nbgrader export` would
-    t.run("late-work")
+    # ... and dave hands in once more, a damaged file: his graded work must stand
+    seen["damaged"] = _submit(t.inbound, "dave", "2026-10-23 08:00:00.000000 UTC", "{not json")
+    seen["damaged-run"] = t.run("late-work")[0]
     seen["rewritten-same"] = (t.out / "grades.csv").read_bytes() == grades_bytes
+    seen["unmatched-end"] = {u["entry"]: u["reason"] for u in _read(t.out / "unmatched.csv")}
     # 8. export
     seen["export"] = t.run("export")[0]
     seen["grades-after-export"] = (t.out / "grades.csv").read_bytes() == grades_bytes
@@ -666,6 +669,14 @@ def test_a_run_with_nothing_new(term):
     assert "graded in this run" not in out
     assert term.seen["nothing-new-same"]
     assert term.seen["rewritten-same"], "an overwritten grades.csv was not written again"
+
+
+def test_a_damaged_resubmission_does_not_replace_graded_work(term):
+    why = term.seen["unmatched-end"][term.seen["damaged"]]
+    assert why.startswith("invalid: ") and why.endswith("the earlier result of dave stands")
+    assert "could not be read as a notebook" in why
+    assert "dave: invalid" in term.seen["damaged-run"].stdout
+    assert term.grades()["dave"]["auto_score"] == "14"
 
 
 def test_the_summary_line_counts_properly(term):

@@ -612,6 +612,7 @@ def grade_jobs(
     from .gradebook import backup, has_submissions
     from .manual import answer_digests
     from .notices import scrub_paths
+    from .planning import keeps_earlier
 
     course, assignment, out = plan.course, plan.assignment, plan.out
     work_root, timeout, names = plan.work_root, plan.timeout, plan.names
@@ -667,6 +668,13 @@ def grade_jobs(
         for res in run_jobs(jobs, grade_student, workers):
             f = found_by_id[res.student_id]
             res.message = scrub_paths(res.message, [work_root])
+            if not res.in_gradebook and keeps_earlier(
+                plan, res.student_id, res.status, res.message, f.entries
+            ):
+                log(f"{res.student_id}: {res.status} ({res.message}); the earlier result stands")
+                n_done += 1
+                bar.update(1)
+                continue
             now = answer_digests(f.files, plan.answers)
             record_before = plan.state.students.get(res.student_id, {})
             before = record_before.get("answers")

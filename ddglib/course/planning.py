@@ -174,10 +174,7 @@ def _decide(plan: Plan, roster, requested: set[str] | None, force: bool, log) ->
                 "; ".join(m for m in [f.problem, *f.notes] if m) or "nothing to grade",
                 [plan.work_root],
             )
-            earlier = state.students.get(sid, {}).get("result", {})
-            if earlier and earlier.get("status") not in (MISSING, INVALID, None):
-                why = f"{status}: {message}; the earlier result of {sid} stands"
-                plan.discovery.unmatched += [Unmatched(e, why) for e in f.entries]
+            if keeps_earlier(plan, sid, status, message, f.entries):
                 plan.kept.append(sid)
                 continue
             result = _direct_result(plan, f, status, message)
@@ -395,6 +392,11 @@ def run_grading(
                     regrade=regrade,
                     limits=limits,
                 )
+            if plan.to_grade:  # ungradable resubmissions may have added lines
+                plan.state.unmatched = [
+                    u for u in plan.state.unmatched if u.get("source") != source
+                ] + [{**asdict(u), "source": source} for u in disc.unmatched]
+                plan.state.save()
             changes = bool(plan.to_grade) or term_changed or roster is not None
             rows = _finish(plan, roster_obj, due_at, changes)
     finally:
@@ -404,6 +406,23 @@ def run_grading(
         else:
             shutil.rmtree(work_root, ignore_errors=True)
     return RunResult(out, assignment, rows, graded, plan)
+
+
+def keeps_earlier(plan: Plan, sid: str, status: str, message: str, entries: list[str]) -> bool:
+    """Whether an ungradable new hand-in leaves the student's earlier graded result standing.
+
+    It does (and the new entries are reported as unmatched, with why) when the new result is
+    ``invalid`` or ``missing`` and an earlier one was graded: a damaged resubmission never
+    throws away graded work and what graders entered for it.
+    """
+    earlier = plan.state.students.get(sid, {}).get("result", {})
+    if status not in (MISSING, INVALID) or not earlier:
+        return False
+    if earlier.get("status") in (MISSING, INVALID, None):
+        return False
+    why = f"{status}: {message or 'nothing to grade'}; the earlier result of {sid} stands"
+    plan.discovery.unmatched += [Unmatched(e, why) for e in entries]
+    return True
 
 
 def _some(ids: list[str], n: int = 8) -> str:
