@@ -295,6 +295,12 @@ def test_times_and_extensions():
     assert parse_time("2026-10-20 23:59 UTC") == datetime(2026, 10, 20, 23, 59)
     assert parse_time("2026-10-20 10:00:00.000000 UTC") == datetime(2026, 10, 20, 10, 0)
     assert parse_time("2026-10-21T01:00+02:00") == datetime(2026, 10, 20, 23, 0)
+    assert parse_time("2026-10-20T23:00Z") == datetime(2026, 10, 20, 23, 0)
+    assert parse_time("2026-10-21 00:30 Europe/Berlin") == datetime(2026, 10, 20, 22, 30)
+    with pytest.raises(CourseError, match="is not a date and time"):
+        parse_time("tomorrow")
+    with pytest.raises(CourseError, match="unknown time zone 'Mars/Olympus'"):
+        parse_time("2026-10-20 23:59 Mars/Olympus")
     assert parse_extension("48h") == timedelta(hours=48)
     assert parse_extension("1d12h") == timedelta(hours=36)
     assert parse_extension("90min") == timedelta(minutes=90)

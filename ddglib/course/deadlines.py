@@ -48,29 +48,52 @@ _UNITS = {"hour": 3600.0, "h": 3600.0, "day": 86400.0, "d": 86400.0}
 def parse_time(text: str) -> datetime:
     """A date and time as naive UTC (nbgrader's convention); local time when no zone is given.
 
-    Accepts ISO 8601 (``2026-12-17T23:59``, ``2026-12-17 23:59+01:00``) and nbgrader's own
+    Accepts ISO 8601 (``2026-12-17T23:59``, ``2026-12-17 23:59+01:00``, ``...Z``), a zone name
+    after a space (``2026-12-17 23:59 Europe/Berlin``) and nbgrader's own
     ``2026-12-17 10:00:00.000000 UTC``.
     """
-    import dateutil.parser
-    import dateutil.tz
-
     raw = str(text).strip()
     if not raw:
         raise CourseError("an empty date")
+    zone = None
+    head, _, tail = raw.rpartition(" ")
+    if head and re.fullmatch(r"[A-Za-z][A-Za-z0-9_/+-]*", tail):
+        zone, raw = _zone(tail), head
+    if raw.endswith(("Z", "z")):
+        raw, zone = raw[:-1], UTC
     try:
-        parts = raw.split(" ")
-        if len(parts) == 3 and re.fullmatch(r"[A-Za-z_/]+", parts[2]):
-            zone = dateutil.tz.gettz(parts[2])
-            if zone is None:
-                raise ValueError(f"unknown time zone {parts[2]}")
-            when = dateutil.parser.parse(" ".join(parts[:2])).replace(tzinfo=zone)
-        else:
-            when = dateutil.parser.parse(raw)
-    except (ValueError, OverflowError) as err:
-        raise CourseError(f"{raw!r} is not a date and time ({err})") from None
+        when = datetime.fromisoformat(raw)
+    except ValueError:
+        raise CourseError(
+            f"{text!r} is not a date and time (use e.g. 2026-12-17 23:59 or 2026-12-17T23:59+01:00)"
+        ) from None
+    if zone is not None:
+        if when.tzinfo is not None:
+            raise CourseError(f"{text!r} gives two time zones")
+        when = when.replace(tzinfo=zone)
     if when.tzinfo is None:
         when = when.astimezone()  # local time
     return when.astimezone(UTC).replace(tzinfo=None)
+
+
+def _zone(name: str):
+    if name.upper() in ("UTC", "GMT"):
+        return UTC
+    from zoneinfo import ZoneInfo, ZoneInfoNotFoundError
+
+    try:
+        return ZoneInfo(name)
+    except (ZoneInfoNotFoundError, ValueError):
+        pass
+    try:  # abbreviations such as CEST, as nbgrader may write them (dateutil comes with nbgrader)
+        import dateutil.tz
+
+        zone = dateutil.tz.gettz(name)
+    except ImportError:
+        zone = None
+    if zone is None:
+        raise CourseError(f"unknown time zone {name!r}")
+    return zone
 
 
 def format_time(when: datetime | None) -> str:
