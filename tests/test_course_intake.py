@@ -452,3 +452,26 @@ def test_links_are_not_followed_and_class_zips_are_not_students(tmp_path, books)
     assert "a symbolic link, not followed: discrete_curves.ipynb" in by["mallory"].notes
     assert why["trent"] == "a symbolic link: not followed"
     assert why["export.zip"].startswith("a zip of several students' work: grade it on its own")
+
+
+def test_an_nbgrader_course_folder_and_an_exchange_root(tmp_path, books):
+    """Given the course folder (``submitted/`` inside) or the exchange root, the submissions are
+    found where nbgrader keeps them."""
+    course = tmp_path / "course"
+    _put(course / "gradebook.db", "")
+    _put(course / "submitted" / "alice" / A / f"{NB}.ipynb", books["ex3"])
+    _put(course / "submitted" / "alice" / A / "timestamp.txt", "2026-10-20 20:00:00.000000 UTC")
+    _put(course / "submitted" / "alice" / OTHER / f"{OTHER_NB}.ipynb", books["ex4"])
+    _put(course / "source" / A / f"{NB}.ipynb", books["ex3"])
+    disc = discover(course, A, [NB], tmp_path / "w1", known=KNOWN)
+    assert [f.student_id for f in disc.found] == ["alice"] and not disc.unmatched
+    assert disc.found[0].entries == ["submitted/alice/"]
+    assert disc.found[0].timestamp == datetime(2026, 10, 20, 20, 0)
+    exchange = tmp_path / "exchange"
+    _put(exchange / "ddg" / "outbound" / A / f"{NB}.ipynb", books["ex3"])
+    name = "bob+03_discrete_curves+2026-10-20 21:00:00.000000 UTC+0f0f0f0f0f0f"
+    _put(exchange / "ddg" / "inbound" / name / f"{NB}.ipynb", books["ex3"])
+    disc = discover(exchange, A, [NB], tmp_path / "w2", known=KNOWN)
+    assert [f.student_id for f in disc.found] == ["bob"]
+    assert disc.found[0].entries == [f"ddg/inbound/{name}/"]
+    assert disc.found[0].timestamp_source == "the exchange folder's name"
