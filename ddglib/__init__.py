@@ -19,7 +19,10 @@ Laplacian
     ``M⁻¹ L V = Δx = -2 H n``.
 Curvature
     Mean curvature is signed: ``H = (κ1 + κ2) / 2 > 0`` on a sphere with outward normals
-    (``H = 1/r``); principal curvatures come sorted, ``κ1 ≤ κ2``. "Integrated" quantities (angle
+    (``H = 1/r``); principal curvatures come sorted, ``κ1 ≤ κ2``. That is the opposite order of
+    the course's source notes (the "Discrete surfaces" chapter, the Inria "Curves and surfaces"
+    course and USC CS599), which call the larger one κ1: their ``κ1 = H + √(H² − K)`` is ``κ2``
+    here. "Integrated" quantities (angle
     defect, mass, integrated mean curvature) are sums over a vertex's cell and carry units of
     length^(d-2) for a quantity of dimension 1/length^d; "pointwise" ones are integrated ones
     divided by the cell area.
@@ -28,12 +31,17 @@ Boundary
     ``π − Σθ`` (the discrete geodesic curvature) on the boundary, so its sum is ``2πχ`` exactly.
 Errors
     Bad input raises :class:`DDGInputError` (a ``ValueError``) naming the argument and what was
-    received.
+    received (:mod:`ddglib.validation` holds every check).
+Large meshes
+    The public functions read as the formula they document. On meshes of more than 16k faces a
+    few of them run the same formula block by block (``ddglib._fused``): the same result, several
+    times faster and lighter on memory at a million faces.
 """
 
-from .validation import DDGInputError
+from .validation import DDGInputError  # noqa: I001  (the order below is the course's)
 from .mesh import *  # noqa: F401,F403
 from .io import *  # noqa: F401,F403
+from .examples import *  # noqa: F401,F403
 from .shapes import *  # noqa: F401,F403
 from .parametric import *  # noqa: F401,F403
 from .curves import *  # noqa: F401,F403

@@ -24,7 +24,16 @@ from math import factorial
 
 import numpy as np
 
-from .validation import DDGInputError, as_mesh, as_positive_int, as_vertices, check_choice
+from .validation import (
+    DDGInputError,
+    as_bool,
+    as_directions,
+    as_mesh,
+    as_positive_int,
+    as_uv,
+    as_vertices,
+    check_choice,
+)
 
 __all__ = [
     "bezier_control_index",
@@ -70,33 +79,6 @@ def bezier_control_index() -> np.ndarray:
            [0, 0, 3]])
     """
     return _INDEX3.copy()
-
-
-def _as_uv(u, v):
-    try:
-        u = np.asarray(u, dtype=np.float64)
-        v = np.asarray(v, dtype=np.float64)
-    except (TypeError, ValueError) as err:
-        raise DDGInputError(f"u and v should be real numbers or arrays of them: {err}") from None
-    try:
-        u, v = np.broadcast_arrays(u, v)
-    except ValueError:
-        raise DDGInputError(
-            f"u and v should have the same (or broadcastable) shapes, got {u.shape} and {v.shape}"
-        ) from None
-    if not (np.isfinite(u).all() and np.isfinite(v).all()):
-        raise DDGInputError("u and v have NaN or inf entries")
-    tol = 1e-12
-    outside = (u < -tol) | (v < -tol) | (u + v > 1 + tol)
-    if outside.any():
-        first = np.flatnonzero(outside.ravel())[0]
-        raise DDGInputError(
-            f"(u, v) must lie in the reference triangle u >= 0, v >= 0, u + v <= 1; "
-            f"{int(outside.sum())} point(s) do not, "
-            f"first is ({u.ravel()[first]}, {v.ravel()[first]})"
-        )
-    # points outside by rounding only (within tol) are moved onto the triangle
-    return np.maximum(u, 0.0), np.maximum(v, 0.0)
 
 
 def _w(u, v):
@@ -187,7 +169,7 @@ def bezier_bernstein(u, v):
     array([0.037037, 0.111111, 0.111111, 0.111111, 0.222222, 0.111111,
            0.037037, 0.111111, 0.111111, 0.037037])
     """
-    u, v = _as_uv(u, v)
+    u, v = as_uv(u, v, triangle=True)
     return _bernstein(_INDEX3, _w(u, v), u, v)
 
 
@@ -229,7 +211,7 @@ def bezier_triangle(control_points, u, v):
            [1.  , 0.  , 0.  ]])
     """
     B = _as_control_points(control_points)
-    u, v = _as_uv(u, v)
+    u, v = as_uv(u, v, triangle=True)
     return _bernstein(_INDEX3, _w(u, v), u, v) @ B
 
 
@@ -265,7 +247,7 @@ def bezier_triangle_derivatives(control_points, u, v):
     (array([2., 0., 0.]), array([0., 1., 0.]))
     """
     B = _as_control_points(control_points)
-    u, v = _as_uv(u, v)
+    u, v = as_uv(u, v, triangle=True)
     pos = {tuple(t): r for r, t in enumerate(_INDEX3)}
     base = np.array([pos[(i + 1, j, k)] for i, j, k in _INDEX2])
     up = np.array([pos[(i, j + 1, k)] for i, j, k in _INDEX2])
@@ -493,8 +475,7 @@ def bezier_mesh(control_points, k: int, *, return_uv: bool = False):
     """
     B, single = _as_control_stack(control_points)
     k = as_positive_int(k, "k")
-    if not isinstance(return_uv, (bool, np.bool_)):
-        raise DDGInputError(f"return_uv should be True or False, got {return_uv!r}")
+    return_uv = as_bool(return_uv, "return_uv")
     u, v, F = _lattice(k)
     m, p = B.shape[0], u.size
     V = (_bernstein(_INDEX3, _w(u, v), u, v) @ B).reshape(-1, B.shape[2])
@@ -569,9 +550,7 @@ def pn_triangle_control_points(V, F, N):
     (0.7698, 0.5774)
     """
     V, F = as_mesh(V, F)
-    from .shapes import _vertex_directions
-
-    N = _vertex_directions(N, V.shape[0], 3, "N")
+    N = as_directions(N, V.shape[0], 3, "N")
     P, Nc = V[F], N[F]  # (m, 3, 3): corners and their normals
     B = (_INDEX3 / 3.0) @ P  # flat positions
     for r, a, b in _EDGE_ROWS:  # the six edge points

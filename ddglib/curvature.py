@@ -14,6 +14,10 @@ Conventions (the same in every function):
 * the formulas assume a manifold mesh. At boundary vertices the angle defect is the discrete
   geodesic curvature of the boundary; what each other function returns there is written in its
   docstring.
+
+On meshes of more than 16k faces the angle sums of :func:`angle_defect` and the tensors of
+:func:`principal_curvatures` are computed block by block by ``ddglib._fused`` (the same
+formulas, fused: faster and lighter on memory at a million faces).
 """
 
 from __future__ import annotations
@@ -22,9 +26,19 @@ from typing import NamedTuple
 
 import numpy as np
 
-from .mesh import _boundary_vertex_mask
-from .operators import _blocks, _CornerSums, _cross, _dot, _Geometry, _unit_normals, _vertex_sums
-from .validation import DDGInputError, as_mesh, check_choice
+from . import _fused
+from .mesh import boundary_vertex_mask
+from .operators import (
+    corner_angles,
+    corner_areas,
+    cotan_laplacian,
+    face_areas,
+    face_normals,
+    mass_matrix,
+    vertex_normals,
+    vertex_sums,
+)
+from .validation import as_mesh, check_choice, require_used_vertices
 
 __all__ = [
     "angle_defect",
@@ -50,222 +64,13 @@ class PrincipalCurvatures(NamedTuple):
     d2: np.ndarray | None
 
 
-# ---------------------------------------------------------------------------------------------
-# private helpers (validated input)
-# ---------------------------------------------------------------------------------------------
+_NO_CELL = "their cell has zero area, so a pointwise curvature is undefined there"
 
 
-def _lv_terms(g: _Geometry) -> list[np.ndarray]:
-    """Per-corner parts (x, y, z rows, each (3, m)) of ``L V``, the cotan Laplacian of V.
-
-    Corner k weighs the edge ``e_k = x_b − x_a`` opposite it, ``(a, b) = (F[:, k+1], F[:, k+2])``:
-    ``(L V)_a`` gains ``d_k = ½ cot θ_k e_k`` and ``(L V)_b`` loses it. Collected per corner,
-    corner i gets ``d_{i+2} − d_{i+1}``; the vertex sums equal ``cotan_laplacian(V, F) @ V``.
-    """
-    d = [0.5 * g.cot[k] * g.edges[k] for k in range(3)]
-    corner = [d[(i + 2) % 3] - d[(i + 1) % 3] for i in range(3)]
-    return [np.stack([corner[i][c] for i in range(3)]) for c in range(3)]
-
-
-_TERMS = {  # name: (number of rows, per-corner arrays of one block)
-    "angle": (1, lambda g: [g.angles]),
-    "area": (1, lambda g: [g.corner_areas("mixed")]),
-    "LV": (3, _lv_terms),
-    "normal": (4, lambda g: g.normal_terms("angle")),
-}
-
-
-def _sums(V: np.ndarray, F: np.ndarray, *names: str) -> dict[str, np.ndarray]:
-    """One pass over the faces: the requested per-vertex sums of :data:`_TERMS`."""
-    k = sum(_TERMS[name][0] for name in names)
-    S = _vertex_sums(V, F, lambda g: [t for name in names for t in _TERMS[name][1](g)], k)
-    out, row = {}, 0
-    for name in names:
-        k = _TERMS[name][0]
-        out[name] = S[row] if k == 1 else S[row : row + k]
-        row += k
-    return out
-
-
-def _angle_defect(V: np.ndarray, F: np.ndarray, angle_sum: np.ndarray) -> np.ndarray:
-    full = np.where(_boundary_vertex_mask(F, V.shape[0]), np.pi, 2.0 * np.pi)
-    return np.where(angle_sum > 0, full - angle_sum, 0.0)  # angle_sum is 0 only where unused
-
-
-def _require_cells(area: np.ndarray) -> np.ndarray:
-    """Return the mixed cell areas (n,); raise if a vertex has none (no face uses it)."""
-    empty = area <= 0
-    if empty.any():
-        i = int(np.flatnonzero(empty)[0])
-        raise DDGInputError(
-            f"{int(empty.sum())} vertex/vertices of V belong to no face (first is vertex {i}): "
-            "their cell has zero area, so a pointwise curvature is undefined there; drop them "
-            "with ddglib.remove_unreferenced(V, F)"
-        )
-    return area
-
-
-def _signed_mean_curvature(s: dict[str, np.ndarray]) -> np.ndarray:
-    Hn = -0.5 * s["LV"] / _require_cells(s["area"])
-    N = _unit_normals(s["normal"][:3], s["normal"][3])
-    sign = np.where(_dot(Hn, N) < 0, -1.0, 1.0)
-    return sign * np.sqrt(_dot(Hn, Hn))
-
-
-def _tangent_frames(N: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Unit tangent vectors (p, q), (3, k) each, with (p, q, N) right-handed, for unit normals N.
-
-    The branch-free construction of Duff et al., "Building an orthonormal basis, revisited"
-    (JCGT 6(1), 2017): a smooth function of N except across the plane n_z = 0, cheap enough to
-    recompute wherever a frame is needed instead of storing it.
-    """
-    nx, ny, nz = N
-    sg = np.where(nz < 0, -1.0, 1.0)
-    a = -1.0 / (sg + nz)
-    b = nx * ny * a
-    p = (1.0 + sg * nx * nx * a, sg * b, -sg * nx)
-    q = (b, sg + ny * ny * a, -ny)
-    return np.stack(p), np.stack(q)
-
-
-def _from_tangent_form(a, b, c, p, q, taubin: bool = False) -> PrincipalCurvatures:
-    """Eigen-decompose the symmetric 2×2 forms [[a, b], [b, c]] given in the frames (p, q).
-
-    Closed form: eigenvalues ``mean ∓ rad``, and ``(cos φ, sin φ)`` with ``φ = ½ atan2(2b, a − c)``
-    is the eigenvector of the larger one (exact, and much faster than ``np.linalg.eigh`` on a
-    stack of 2×2 matrices). With ``taubin``, Taubin's eigenvalues (3κ1 + κ2)/8 and (κ1 + 3κ2)/8
-    are mapped back to κ1, κ2.
-    """
-    mean = 0.5 * (a + c)
-    rad = np.hypot(0.5 * (a - c), b)
-    lo, hi = mean - rad, mean + rad
-    if taubin:
-        lo, hi = 3.0 * lo - hi, 3.0 * hi - lo
-    phi = 0.5 * np.arctan2(2.0 * b, a - c)
-    cs, sn = np.cos(phi), np.sin(phi)
-    d2 = cs * p + sn * q
-    d1 = sn * p - cs * q  # (d1, d2, n) right-handed
-    return PrincipalCurvatures(lo, hi, np.ascontiguousarray(d1.T), np.ascontiguousarray(d2.T))
-
-
-def _principal_formula(V: np.ndarray, F: np.ndarray) -> PrincipalCurvatures:
-    s = _sums(V, F, "angle", "area", "LV", "normal")
-    H = _signed_mean_curvature(s)
-    K = _angle_defect(V, F, s["angle"]) / s["area"]
-    disc = np.sqrt(np.maximum(H * H - K, 0.0))
-    return PrincipalCurvatures(H - disc, H + disc, None, None)
-
-
-def _first_pass(V: np.ndarray, F: np.ndarray, extra: str):
-    """Vertex frames for the two tensor estimators, from one pass over the faces.
-
-    Returns the unit vertex normals N (3, n) with Max's weights (their tangent frames are
-    ``_tangent_frames(N)``), the per-vertex totals of ``extra``: the mixed cell areas
-    (``"mixed"``) or the areas of the faces around the vertex (``"area"``), and the (3, m)
-    per-corner values of ``extra``.
-    """
-
-    def terms(g):
-        w = g.corner_areas("mixed") if extra == "mixed" else np.broadcast_to(0.5 * g.dbl, (3, g.m))
-        return g.normal_terms("max") + [w]
-
-    acc = _CornerSums(F, V.shape[0], 5)
-    for g in _blocks(V, F):
-        for j, values in enumerate(terms(g)):
-            acc.add(g, j, values)
-    S = acc.sums()
-    _require_cells(S[4])  # refuse vertices no face uses
-    return _unit_normals(S[:3], S[3]), S[4], acc.values[4]
-
-
-def _principal_taubin(V: np.ndarray, F: np.ndarray) -> PrincipalCurvatures:
-    N, face_area_sum, _ = _first_pass(V, F, "area")
-    T = _CornerSums(F, V.shape[0], 3)  # tensor components (pp, pq, qq) per corner
-    for g in _blocks(V, F, nondegenerate=False):  # checked in the first pass
-        area = 0.5 * g.dbl
-        for i in range(3):
-            nv = g.at_corner(N, i)
-            pv, qv = _tangent_frames(nv)  # the frame of the vertex, recomputed at the corner
-            acc = np.zeros((3, g.m))
-            for d in (g.edges[(i + 2) % 3], -g.edges[(i + 1) % 3]):  # u − v, both neighbours
-                # The tensor lives in the tangent plane (t ⊥ n_v): work in the frame (p, q).
-                dp, dq, dn = _dot(d, pv), _dot(d, qv), _dot(d, nv)
-                tt = dp * dp + dq * dq
-                # face area × κ_vu / |t|², κ_vu = 2 n·(v − u) / |v − u|² (positive on a sphere
-                # with outward n); dividing by |t|² normalises the tangent direction (dp, dq)
-                den = (tt + dn * dn) * tt
-                wk = np.divide(-2.0 * area * dn, den, out=np.zeros_like(tt), where=tt > 0)
-                acc[0] += wk * dp * dp
-                acc[1] += wk * dp * dq
-                acc[2] += wk * dq * dq
-            for k in range(3):
-                T.values[k][i, g.start : g.start + g.m] = acc[k]
-    # Each ordered pair (v, u) in a face contributes with that face's area, so an edge vu is
-    # weighted by the total area of its faces (Taubin's weights), normalised to sum to 1.
-    T = T.sums() / (2.0 * face_area_sum)
-    return _from_tangent_form(T[0], T[1], T[2], *_tangent_frames(N), taubin=True)
-
-
-def _principal_rusinkiewicz(V: np.ndarray, F: np.ndarray) -> PrincipalCurvatures:
-    N, weight_sum, corner_w = _first_pass(V, F, "mixed")
-    T = _CornerSums(F, V.shape[0], 3)  # second fundamental form (pp, pq, qq) per corner
-    for g in _blocks(V, F, nondegenerate=False):  # checked in the first pass
-        nf, E = g.normals, g.edges
-        Nc = [g.at_corner(N, i) for i in range(3)]  # vertex normals at the three corners
-        # Per-face orthonormal frame: eu along e_2 (from corner 0 to corner 1), ev = n_f × eu.
-        len2 = np.sqrt(g.sqlen[2])
-        eu = E[2] / len2
-        ev = _cross(nf, eu)
-        # Edge coordinates (a_k, b_k) = (e_k·eu, e_k·ev) and the normal differences along the
-        # edges, Δn_k = n_{k+2} − n_{k+1}, in the same frame: (du_k, dv_k). The edges and the
-        # differences each sum to zero around the face, which saves a third of the products.
-        a1, b1 = _dot(E[1], eu), _dot(E[1], ev)
-        a2 = len2
-        a0, b0 = -(a1 + a2), -b1
-        dn1 = Nc[0] - Nc[2]
-        dn2 = Nc[1] - Nc[0]
-        du1, dv1 = _dot(dn1, eu), _dot(dn1, ev)
-        du2, dv2 = _dot(dn2, eu), _dot(dn2, ev)
-        du0, dv0 = -(du1 + du2), -(dv1 + dv2)
-        # Least squares for II = [[e, f], [f, g]] with II (a_k, b_k) = (pu_k, pv_k), k = 0, 1, 2:
-        # normal equations [[saa, sab, 0], [sab, saa + sbb, sab], [0, sab, sbb]] x = r, solved
-        # with the adjugate; det = (saa + sbb)(saa sbb − sab²) > 0 for a non-degenerate face.
-        saa = a0 * a0 + a1 * a1 + a2 * a2
-        sab = a0 * b0 + a1 * b1
-        sbb = b0 * b0 + b1 * b1
-        r0 = a0 * du0 + a1 * du1 + a2 * du2
-        r1 = b0 * du0 + b1 * du1 + a0 * dv0 + a1 * dv1 + a2 * dv2
-        r2 = b0 * dv0 + b1 * dv1
-        s = saa + sbb
-        det = s * (saa * sbb - sab * sab)
-        fe = ((s * sbb - sab * sab) * r0 - sab * sbb * r1 + sab * sab * r2) / det
-        ff = (-sab * sbb * r0 + saa * sbb * r1 - saa * sab * r2) / det
-        fg = (sab * sab * r0 - saa * sab * r1 + (saa * s - sab * sab) * r2) / det
-
-        # At each corner, rotate the face frame onto the vertex's tangent plane by the smallest
-        # rotation taking n_f to n_v: eu ↦ eu' = eu − (eu·n_v) / (1 + n_f·n_v) (n_f + n_v), and
-        # ev ↦ ev' = n_v × eu'. In the vertex frame (p, q), eu' = (u1, u2) and ev' = (−u2, u1),
-        # so the form [[e, f], [f, g]] becomes R [[e, f], [f, g]] Rᵀ with R = [[u1, −u2],
-        # [u2, u1]]. The corners' mixed (Voronoi) areas weigh the average over the faces.
-        w = corner_w[:, g.start : g.start + g.m]
-        for i in range(3):
-            nv = Nc[i]
-            p, q = _tangent_frames(nv)  # the frame of the vertex, recomputed at the corner
-            k = _dot(nv, eu) / np.maximum(1.0 + _dot(nf, nv), 1e-12)  # n_f = −n_v only if folded
-            u1 = _dot(p, eu) - k * _dot(p, nf)
-            u2 = _dot(q, eu) - k * _dot(q, nf)
-            u11, u12, u22 = u1 * u1, u1 * u2, u2 * u2
-            wi = w[i]
-            T.values[0][i, g.start : g.start + g.m] = wi * (fe * u11 - 2.0 * ff * u12 + fg * u22)
-            T.values[1][i, g.start : g.start + g.m] = wi * ((fe - fg) * u12 + ff * (u11 - u22))
-            T.values[2][i, g.start : g.start + g.m] = wi * (fe * u22 + 2.0 * ff * u12 + fg * u11)
-    T = T.sums() / weight_sum
-    return _from_tangent_form(T[0], T[1], T[2], *_tangent_frames(N))
-
-
-# ---------------------------------------------------------------------------------------------
-# public API
-# ---------------------------------------------------------------------------------------------
+def _cell_areas(V: np.ndarray, F: np.ndarray) -> np.ndarray:
+    """The mixed cell area of every vertex (n,); refuse vertices no face uses (no cell)."""
+    require_used_vertices(V, F, _NO_CELL)
+    return mass_matrix(V, F, "mixed").diagonal()
 
 
 def angle_defect(V, F) -> np.ndarray:
@@ -302,7 +107,7 @@ def angle_defect(V, F) -> np.ndarray:
     References
     ----------
     M. Meyer, M. Desbrun, P. Schröder and A. H. Barr, "Discrete differential-geometry operators
-    for triangulated 2-manifolds", VisMath 2002.
+    for triangulated 2-manifolds", Visualization and Mathematics III, Springer, 2003.
 
     Examples
     --------
@@ -317,7 +122,13 @@ def angle_defect(V, F) -> np.ndarray:
     array([0.5 , 0.75, 0.75])
     """
     V, F = as_mesh(V, F)
-    return _angle_defect(V, F, _sums(V, F, "angle")["angle"])
+    n = V.shape[0]
+    if F.shape[0] > _fused.BLOCK:  # the same sums, block by block
+        angle_sum = _fused.vertex_angle_sums(V, F)
+    else:
+        angle_sum = vertex_sums(F, corner_angles(V, F), n)  # Σ_T θ_i^T
+    full = np.where(boundary_vertex_mask(F, n), np.pi, 2.0 * np.pi)
+    return np.where(angle_sum > 0, full - angle_sum, 0.0)  # 0 where no face is
 
 
 def gaussian_curvature(V, F) -> np.ndarray:
@@ -351,7 +162,7 @@ def gaussian_curvature(V, F) -> np.ndarray:
     References
     ----------
     M. Meyer, M. Desbrun, P. Schröder and A. H. Barr, "Discrete differential-geometry operators
-    for triangulated 2-manifolds", VisMath 2002.
+    for triangulated 2-manifolds", Visualization and Mathematics III, Springer, 2003.
 
     Examples
     --------
@@ -361,8 +172,7 @@ def gaussian_curvature(V, F) -> np.ndarray:
     array([0.906900, 0.906900, 0.906900, 0.906900])
     """
     V, F = as_mesh(V, F)
-    s = _sums(V, F, "angle", "area")
-    return _angle_defect(V, F, s["angle"]) / _require_cells(s["area"])
+    return angle_defect(V, F) / _cell_areas(V, F)
 
 
 def mean_curvature_normal(V, F) -> np.ndarray:
@@ -403,7 +213,7 @@ def mean_curvature_normal(V, F) -> np.ndarray:
     References
     ----------
     M. Meyer, M. Desbrun, P. Schröder and A. H. Barr, "Discrete differential-geometry operators
-    for triangulated 2-manifolds", VisMath 2002.
+    for triangulated 2-manifolds", Visualization and Mathematics III, Springer, 2003.
 
     Examples
     --------
@@ -416,8 +226,7 @@ def mean_curvature_normal(V, F) -> np.ndarray:
     True
     """
     V, F = as_mesh(V, F)
-    s = _sums(V, F, "LV", "area")
-    return np.ascontiguousarray((-0.5 * s["LV"] / _require_cells(s["area"])).T)
+    return -0.5 * (cotan_laplacian(V, F) @ V) / _cell_areas(V, F)[:, None]
 
 
 def mean_curvature(V, F) -> np.ndarray:
@@ -449,7 +258,7 @@ def mean_curvature(V, F) -> np.ndarray:
     References
     ----------
     M. Meyer, M. Desbrun, P. Schröder and A. H. Barr, "Discrete differential-geometry operators
-    for triangulated 2-manifolds", VisMath 2002.
+    for triangulated 2-manifolds", Visualization and Mathematics III, Springer, 2003.
 
     Examples
     --------
@@ -459,7 +268,101 @@ def mean_curvature(V, F) -> np.ndarray:
     (True, True)
     """
     V, F = as_mesh(V, F)
-    return _signed_mean_curvature(_sums(V, F, "LV", "area", "normal"))
+    Hn = mean_curvature_normal(V, F)
+    inward = np.sum(Hn * vertex_normals(V, F, "angle"), axis=1) < 0
+    return np.where(inward, -1.0, 1.0) * np.linalg.norm(Hn, axis=1)
+
+
+def _tensor_frames(V: np.ndarray, F: np.ndarray):
+    """Unit vertex normals with Max's weights (n, 3) and the tangent frames (p, q) of each."""
+    require_used_vertices(V, F, _NO_CELL)
+    N = vertex_normals(V, F, "max")
+    p, q = _fused.tangent_frames(N.T)
+    return N, p.T, q.T
+
+
+def _from_tangent_form(T: np.ndarray, P, Q, taubin: bool = False) -> PrincipalCurvatures:
+    """Eigen-decompose the symmetric 2×2 forms ``[[a, b], [b, c]] = T`` (3, n) in the frames
+    (P, Q) (n, 3 each).
+
+    Closed form: eigenvalues ``mean ∓ rad``, and ``(cos φ, sin φ)`` with ``φ = ½ atan2(2b, a − c)``
+    is the eigenvector of the larger one (exact, and much faster than ``np.linalg.eigh`` on a
+    stack of 2×2 matrices). With ``taubin``, Taubin's eigenvalues (3κ1 + κ2)/8 and (κ1 + 3κ2)/8
+    are mapped back to κ1, κ2.
+    """
+    a, b, c = T
+    mean = 0.5 * (a + c)
+    rad = np.hypot(0.5 * (a - c), b)
+    lo, hi = mean - rad, mean + rad
+    if taubin:
+        lo, hi = 3.0 * lo - hi, 3.0 * hi - lo
+    phi = 0.5 * np.arctan2(2.0 * b, a - c)
+    cs, sn = np.cos(phi)[:, None], np.sin(phi)[:, None]
+    d2 = cs * P + sn * Q
+    d1 = sn * P - cs * Q  # (d1, d2, n) right-handed
+    return PrincipalCurvatures(lo, hi, d1, d2)
+
+
+def _dots(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Dot products along the last axis."""
+    return np.sum(a * b, axis=-1)
+
+
+def _taubin_tensor(V: np.ndarray, F: np.ndarray, N, P, Q) -> np.ndarray:
+    """Taubin's tensor ``(pp, pq, qq)`` (3, n) in the vertex frames (P, Q)."""
+    n = V.shape[0]
+    A = face_areas(V, F)[:, None]
+    x, p, q, nv = V[F], P[F], Q[F], N[F]  # at every corner v of every face
+    T = np.zeros((3, n))
+    for other in ([1, 2, 0], [2, 0, 1]):  # the two other corners u of the face
+        d = x[:, other] - x  # u − v
+        dp, dq, dn = _dots(d, p), _dots(d, q), _dots(d, nv)
+        tt = dp * dp + dq * dq  # |t|², t the projection of u − v on the tangent plane
+        # face area × κ_vu / |t|², κ_vu = 2 n·(v − u) / |v − u|²: the tangent direction (dp, dq)
+        # divided by |t|² is the unit t
+        w = np.divide(-2.0 * A * dn, (tt + dn * dn) * tt, out=np.zeros_like(tt), where=tt > 0)
+        T += [vertex_sums(F, w * s * t, n) for s, t in ((dp, dp), (dp, dq), (dq, dq))]
+    # each ordered pair (v, u) in a face counts with that face's area: an edge vu is weighted
+    # by the area of its faces (Taubin's weights), normalised to sum to 1
+    return T / (2.0 * vertex_sums(F, np.repeat(A, 3, axis=1), n))
+
+
+def _rusinkiewicz_tensor(V: np.ndarray, F: np.ndarray, N, P, Q) -> np.ndarray:
+    """Rusinkiewicz's second fundamental form ``(pp, pq, qq)`` (3, n) in the frames (P, Q)."""
+    n = V.shape[0]
+    nf = face_normals(V, F)
+    x, nv = V[F], N[F]
+    e = x[:, [2, 0, 1]] - x[:, [1, 2, 0]]  # e_k: the edge opposite corner k
+    dn = nv[:, [2, 0, 1]] - nv[:, [1, 2, 0]]  # Δn_k: the change of the normal along e_k
+    eu = e[:, 2] / np.linalg.norm(e[:, 2], axis=1)[:, None]  # a frame (eu, ev) of the face
+    ev = np.cross(nf, eu)
+    a, b = _dots(e, eu[:, None]), _dots(e, ev[:, None])  # the edges in the frame
+    du, dv = _dots(dn, eu[:, None]), _dots(dn, ev[:, None])  # and the normal changes
+    # least squares for II = [[e, f], [f, g]] with II (a_k, b_k) = (du_k, dv_k), k = 0, 1, 2
+    saa, sab, sbb = (np.sum(s * t, axis=1) for s, t in ((a, a), (a, b), (b, b)))
+    zero = np.zeros_like(saa)
+    normal_eq = np.stack(
+        [np.stack(r, -1) for r in ((saa, sab, zero), (sab, saa + sbb, sab), (zero, sab, sbb))],
+        axis=1,
+    )
+    rhs = np.stack([np.sum(a * du, 1), np.sum(b * du + a * dv, 1), np.sum(b * dv, 1)], axis=1)
+    II = np.linalg.solve(normal_eq, rhs[..., None])[..., 0]
+    fe, ff, fg = II[:, [0]], II[:, [1]], II[:, [2]]
+    # at each corner, rotate the face frame onto the vertex's tangent plane by the smallest
+    # rotation taking n_f to n_v: eu ↦ eu − (eu·n_v) / (1 + n_f·n_v) (n_f + n_v), whose
+    # coordinates (u1, u2) in the vertex frame (p, q) give the rotation R = [[u1, −u2], [u2, u1]]
+    # of the form, R II Rᵀ
+    k = _dots(nv, eu[:, None]) / np.maximum(1.0 + _dots(nf[:, None], nv), 1e-12)
+    eu_v = eu[:, None] - k[..., None] * (nf[:, None] + nv)
+    u1, u2 = _dots(P[F], eu_v), _dots(Q[F], eu_v)
+    u11, u12, u22 = u1 * u1, u1 * u2, u2 * u2
+    form = (
+        fe * u11 - 2.0 * ff * u12 + fg * u22,
+        (fe - fg) * u12 + ff * (u11 - u22),
+        fe * u22 + 2.0 * ff * u12 + fg * u11,
+    )
+    w = corner_areas(V, F, "mixed")  # averaged over the faces with the corners' mixed areas
+    return np.stack([vertex_sums(F, w * t, n) for t in form]) / vertex_sums(F, w, n)
 
 
 def principal_curvatures(V, F, method: str = "formula") -> PrincipalCurvatures:
@@ -563,7 +466,14 @@ def principal_curvatures(V, F, method: str = "formula") -> PrincipalCurvatures:
     check_choice(method, "method", PRINCIPAL_METHODS)
     V, F = as_mesh(V, F)
     if method == "formula":
-        return _principal_formula(V, F)
-    if method == "taubin":
-        return _principal_taubin(V, F)
-    return _principal_rusinkiewicz(V, F)
+        H, K = mean_curvature(V, F), gaussian_curvature(V, F)
+        root = np.sqrt(np.maximum(H * H - K, 0.0))
+        return PrincipalCurvatures(H - root, H + root, None, None)
+    N, P, Q = _tensor_frames(V, F)
+    if F.shape[0] > _fused.BLOCK:  # the same tensors, block by block
+        T = _fused.principal_tensor(V, F, N, method)
+    elif method == "taubin":
+        T = _taubin_tensor(V, F, N, P, Q)
+    else:
+        T = _rusinkiewicz_tensor(V, F, N, P, Q)
+    return _from_tangent_form(T, P, Q, taubin=method == "taubin")

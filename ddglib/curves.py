@@ -40,7 +40,15 @@ from collections import namedtuple
 
 import numpy as np
 
-from .validation import DDGInputError, as_points, as_positive_int, check_choice
+from .validation import (
+    DDGInputError,
+    as_bool,
+    as_number,
+    as_points,
+    as_positive_int,
+    as_real_array,
+    check_choice,
+)
 
 __all__ = [
     "CURVATURE_KINDS",
@@ -77,8 +85,7 @@ orthonormal frame, ``B = T × N``); ``kappa`` (k,) curvature ``≥ 0`` (units 1/
 
 
 def _polyline(P, closed: bool, min_points: int) -> np.ndarray:
-    if not isinstance(closed, (bool, np.bool_)):
-        raise DDGInputError(f"closed should be True or False, got {closed!r}")
+    as_bool(closed, "closed")
     return as_points(P, "P", dims=(2, 3), min_points=min_points)
 
 
@@ -386,10 +393,7 @@ def helix(a: float = 1.0, b: float = 1.0):
     >>> gamma(np.array([0.0]))
     array([[2., 0., 0.]])
     """
-    for name, value in (("a", a), ("b", b)):
-        if isinstance(value, bool) or not np.isfinite(np.asarray(value, dtype=float)):
-            raise DDGInputError(f"{name} should be a finite number, got {value!r}")
-    a, b = float(a), float(b)
+    a, b = as_number(a, "a"), as_number(b, "b")
     if a <= 0:
         raise DDGInputError(f"a (the helix radius) should be > 0, got {a}")
 
@@ -413,21 +417,11 @@ def helix(a: float = 1.0, b: float = 1.0):
 
 
 def _as_parameter(t) -> np.ndarray:
-    if t is None:
-        raise DDGInputError("t is None; an analytic curve needs the parameter values t")
-    try:
-        a = np.asarray(t)
-    except (ValueError, TypeError) as err:
-        raise DDGInputError(f"t could not be read as an array: {err}") from None
-    if a.dtype.kind not in "biuf":
-        raise DDGInputError(f"t should hold real numbers, got dtype {a.dtype}")
-    a = np.atleast_1d(a.astype(np.float64))
+    a = np.atleast_1d(as_real_array(t, "t"))
     if a.ndim != 1 or a.size == 0:
         raise DDGInputError(
             f"t should be a non-empty 1-D array of parameter values, got shape {a.shape}"
         )
-    if not np.isfinite(a).all():
-        raise DDGInputError(f"t has {int((~np.isfinite(a)).sum())} NaN or inf entries")
     return a
 
 
@@ -922,8 +916,7 @@ def curve_shortening_flow(
     array([0.858579, 0.      ])
     """
     check_choice(kind, "kind", CURVATURE_KINDS)
-    if not isinstance(progress, (bool, np.bool_)):
-        raise DDGInputError(f"progress should be True or False, got {progress!r}")
+    progress = as_bool(progress, "progress")
     P = _polyline(P, closed, 3)
     steps = as_positive_int(steps, "steps")
     lengths = _check_no_repeated_vertices(P, closed)
@@ -931,11 +924,7 @@ def curve_shortening_flow(
         h = float(lengths.min())
         tau = 0.1 * h * h if kind == "circumcircle" else 0.1 * h
     else:
-        if isinstance(tau, bool) or not isinstance(tau, (int, float, np.integer, np.floating)):
-            raise DDGInputError(f"tau should be a positive number, got {tau!r}")
-        tau = float(tau)
-        if not np.isfinite(tau) or tau <= 0:
-            raise DDGInputError(f"tau should be a positive finite number, got {tau}")
+        tau = as_number(tau, "tau", positive=True)
 
     out = np.empty((steps + 1,) + P.shape)
     out[0] = P

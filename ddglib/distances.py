@@ -19,7 +19,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.spatial import cKDTree
 
-from .validation import DDGInputError, as_mesh, as_points, as_positive_int
+from .validation import DDGInputError, as_mesh, as_number, as_points, as_positive_int
 
 __all__ = [
     "point_triangle_distance",
@@ -469,11 +469,7 @@ def hausdorff_distance(
     max_rounds = as_positive_int(max_rounds, "max_rounds", minimum=0)
     max_points = as_positive_int(max_points, "max_points")
     if tol is not None:
-        if isinstance(tol, bool) or not isinstance(tol, (int, float, np.integer, np.floating)):
-            raise DDGInputError(f"tol should be a positive number or None, got {tol!r}")
-        if not np.isfinite(tol) or tol <= 0:
-            raise DDGInputError(f"tol should be a positive number or None, got {tol!r}")
-        tol = float(tol)
+        tol = as_number(tol, "tol", positive=True)
     lower, upper = _one_sided(VA, FA, _TriangleIndex(VB, FB), samples, tol, max_rounds, max_points)
     if not one_sided:
         lo2, up2 = _one_sided(VB, FB, _TriangleIndex(VA, FA), samples, tol, max_rounds, max_points)

@@ -1,9 +1,10 @@
 """Discrete differential operators on triangle meshes: areas, normals, angles, gradient, Laplacians.
 
-Everything here is built from per-face and per-corner quantities and assembled with
-``np.bincount`` or COO -> CSR sparse matrices. A per-corner array has shape (m, 3); its column
-``i`` belongs to corner ``F[:, i]``. "The edge opposite corner i" runs from ``F[:, i+1]`` to
-``F[:, i+2]`` (indices mod 3), so it is oriented counter-clockwise with the face.
+Everything here is built from per-face and per-corner quantities. A per-corner array has shape
+(m, 3); its column ``i`` belongs to corner ``F[:, i]``. "The edge opposite corner i" runs from
+``F[:, i+1]`` to ``F[:, i+2]`` (indices mod 3), so it is oriented counter-clockwise with the
+face. Vertex quantities are sums over the corners at each vertex (:func:`vertex_sums`);
+matrices are assembled from one entry per corner (COO -> CSR, duplicates summed).
 
 Sign conventions, shared with the rest of ddglib:
 
@@ -15,23 +16,31 @@ Sign conventions, shared with the rest of ddglib:
   ``M⁻¹ L V ≈ Δx = -2 H n``.
 
 Sparse matrices are returned as ``scipy.sparse.csr_matrix`` (``@`` is the matrix product).
+
+On meshes of more than 16k faces, :func:`face_areas`, :func:`face_normals`,
+:func:`corner_angles`, :func:`cotangent_weights`, :func:`squared_edge_lengths` and
+:func:`vertex_normals` evaluate the same formula block by block (``ddglib._fused``), which is
+several times faster and lighter on memory at a million faces.
 """
 
 from __future__ import annotations
 
-from functools import cached_property
-
 import numpy as np
 import scipy.sparse as sp
 
-from .mesh import _topology, edges
+from . import _fused
+from ._halfedges import half_edges
+from .mesh import edges
 from .validation import (
     DDGInputError,
+    as_bool,
+    as_corner_values,
     as_faces,
     as_mesh,
     as_positive_int,
     as_vertex_values,
     check_choice,
+    require_nondegenerate,
 )
 
 __all__ = [
@@ -39,6 +48,9 @@ __all__ = [
     "face_normals",
     "corner_angles",
     "cotangent_weights",
+    "squared_edge_lengths",
+    "vertex_sums",
+    "corner_areas",
     "vertex_normals",
     "gradient",
     "uniform_laplacian",
@@ -55,266 +67,15 @@ NORMAL_WEIGHTINGS = ("uniform", "area", "angle", "max")
 MASS_KINDS = ("barycentric", "voronoi", "mixed")
 
 
-# ---------------------------------------------------------------------------------------------
-# private helpers: they take arrays that a public function has already validated
-# ---------------------------------------------------------------------------------------------
+def _corner_edges(V: np.ndarray, F: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(m, 3, 3) twice: ``a[f, i]`` and ``b[f, i]`` run from corner i of face f to corners
+    i + 1 and i + 2 (the two edges leaving the corner)."""
+    x = V[F]  # x[f, i]: the position of corner i of face f
+    return x[:, [1, 2, 0]] - x, x[:, [2, 0, 1]] - x
 
 
-# Faces per block: small enough that every temporary of a block stays in cache (and is reused
-# by the allocator instead of being mapped afresh, page by page, for each array), large enough
-# that the per-block overhead is negligible. 16k faces measured fastest on 1.3M-face meshes.
-_BLOCK = 1 << 14
-# Faces whose per-corner values are buffered before one np.bincount sums them into vertices: a
-# multiple of _BLOCK that bounds the buffer (6 MB per quantity) while the O(n) cost of each
-# bincount is paid only m / _CHUNK times.
-_CHUNK = 1 << 18
-
-
-def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Cross products of the columns of two (3, k) arrays."""
-    out = np.empty_like(a)
-    out[0] = a[1] * b[2] - a[2] * b[1]
-    out[1] = a[2] * b[0] - a[0] * b[2]
-    out[2] = a[0] * b[1] - a[1] * b[0]
-    return out
-
-
-def _dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Dot products of the columns of two (3, k) arrays."""
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-
-
-class _Geometry:
-    """Per-face and per-corner quantities of (a block of faces of) a validated mesh.
-
-    Each quantity is computed once, on first use. Arrays are corner-major, shape (3, m): row
-    ``i`` belongs to corner ``F[:, i]`` (or to the edge opposite it); a 3-vector per face is
-    (3, m) with rows x, y, z, and one per vertex (3, n). Flat contiguous rows keep the numpy
-    arithmetic fast (``np.take`` along rows, no ``np.roll`` or small-axis ``einsum``).
-    """
-
-    def __init__(self, V: np.ndarray, F: np.ndarray, VT=None, FT=None):
-        self.V, self.F = V, F
-        self.n, self.m = V.shape[0], F.shape[0]
-        self.FT = np.ascontiguousarray(F.T) if FT is None else FT  # (3, m) vertex of each corner
-        self.VT = np.ascontiguousarray(V.T) if VT is None else VT  # (3, n) coordinates
-
-    def at_corner(self, X: np.ndarray, i: int) -> np.ndarray:
-        """Per-vertex data X, (3, n) or (n,), taken at corner i of every face."""
-        return np.take(X, self.FT[i], axis=-1)
-
-    @cached_property
-    def edges(self) -> list[np.ndarray]:
-        """``edges[i]`` (3, m): the edge opposite corner i, from ``F[:, i+1]`` to ``F[:, i+2]``."""
-        P = [self.at_corner(self.VT, i) for i in range(3)]
-        return [P[2] - P[1], P[0] - P[2], P[1] - P[0]]
-
-    @cached_property
-    def cross(self) -> np.ndarray:
-        """(3, m): ``(v1 − v0) × (v2 − v0) = e_1 × e_2``; its length is twice the area."""
-        return _cross(self.edges[1], self.edges[2])
-
-    @cached_property
-    def dbl(self) -> np.ndarray:
-        """(m,) twice the face areas."""
-        return np.sqrt(_dot(self.cross, self.cross))
-
-    @cached_property
-    def normals(self) -> np.ndarray:
-        """(3, m) unit face normals."""
-        return self.cross / self.dbl
-
-    @cached_property
-    def sqlen(self) -> np.ndarray:
-        """(3, m) squared length of the edge opposite each corner."""
-        return np.stack([_dot(e, e) for e in self.edges])
-
-    @cached_property
-    def dots(self) -> np.ndarray:
-        """(3, m) ``a·b`` for the two edges leaving each corner (law of cosines on the lengths)."""
-        s = self.sqlen
-        return np.stack([0.5 * (s[(i + 1) % 3] + s[(i + 2) % 3] - s[i]) for i in range(3)])
-
-    @cached_property
-    def cot(self) -> np.ndarray:
-        """(3, m) cotangent of the angle at each corner: ``a·b / |a × b|``, ``|a × b| = 2A``."""
-        return self.dots / self.dbl
-
-    @cached_property
-    def angles(self) -> np.ndarray:
-        """(3, m) corner angles ``atan2(|a × b|, a·b)``, accurate near 0 and π."""
-        return np.arctan2(self.dbl, self.dots)
-
-    def corner_areas(self, kind: str) -> np.ndarray:
-        """(3, m) share of each face's area given to each corner; columns sum to the area."""
-        if kind == "barycentric":
-            return np.broadcast_to(self.dbl / 6.0, (3, self.m))
-        # Circumcentric share of corner i: (|e_{i,i+1}|² cot θ_{i+2} + |e_{i,i+2}|² cot θ_{i+1})/8
-        # where e_{i,i+1} is the edge opposite corner i+2.
-        w = self.sqlen * self.cot
-        vor = np.stack([0.125 * (w[(i + 1) % 3] + w[(i + 2) % 3]) for i in range(3)])
-        if kind == "voronoi":
-            return vor
-        obtuse = self.cot < 0  # cos θ < 0, the same test as libigl's massmatrix
-        any_obtuse = obtuse[0] | obtuse[1] | obtuse[2]
-        quarter = 0.125 * self.dbl  # A / 4
-        vor[:, any_obtuse] = quarter[any_obtuse]
-        vor[obtuse] = np.broadcast_to(2.0 * quarter, (3, self.m))[obtuse]
-        return vor
-
-    def normal_terms(self, weighting: str) -> list[np.ndarray]:
-        """Per-corner ``α n_T`` (three (3, m) arrays, x, y, z) and the weights ``α`` (3, m)."""
-        if weighting == "uniform":
-            w = np.ones((3, self.m))
-        elif weighting == "area":  # 2A n_T is the cross product itself
-            w = np.broadcast_to(self.dbl, (3, self.m))
-            return [np.broadcast_to(self.cross[c], (3, self.m)) for c in range(3)] + [w]
-        elif weighting == "angle":
-            w = self.angles
-        else:  # "max": sin θ / (|a| |b|) = 2A / (|a|² |b|²), a and b the edges leaving the corner
-            s = self.sqlen
-            w = np.stack([self.dbl / (s[(i + 1) % 3] * s[(i + 2) % 3]) for i in range(3)])
-        return [w * self.normals[c] for c in range(3)] + [w]
-
-    def vertex_sum(self, corner_values: np.ndarray) -> np.ndarray:
-        """Sum (3, m) per-corner values into their vertices: (n,)."""
-        return np.bincount(self.FT.ravel(), weights=np.ravel(corner_values), minlength=self.n)
-
-    def cotan_laplacian(self) -> sp.csr_matrix:
-        return _cotan_matrix(self.FT, self.n, 0.5 * self.cot)
-
-
-def _cotan_matrix(FT: np.ndarray, n: int, half_cot: np.ndarray) -> sp.csr_matrix:
-    """Assemble the cotan Laplacian from the (3, m) corner values ``½ cot θ_i``.
-
-    Corner i weighs the edge opposite it, from ``a = F[:, i+1]`` to ``b = F[:, i+2]``. The
-    matrix is ``L = W + Wᵀ`` with ``W[a, b] = ½ cot θ_i`` (3m entries, one per corner, summed
-    where two faces list the same directed edge) and, on W's diagonal, half of
-    ``L_aa = −Σ_b L_ab``, which ``W + Wᵀ`` doubles. Building the half-size W and adding its
-    transpose costs about half as much as summing the 6m symmetric entries in one COO -> CSR
-    conversion (the conversion is dominated by scattering entries and sorting each row).
-    """
-    index = np.int32 if n < np.iinfo(np.int32).max else np.int64
-    a = FT[[1, 2, 0]].ravel().astype(index)
-    b = FT[[2, 0, 1]].ravel().astype(index)
-    w = half_cot.ravel()
-    half_diag = -0.5 * (np.bincount(a, w, minlength=n) + np.bincount(b, w, minlength=n))
-    diag = np.arange(n, dtype=index)
-    W = sp.csr_matrix(
-        (np.concatenate([w, half_diag]), (np.concatenate([a, diag]), np.concatenate([b, diag]))),
-        shape=(n, n),
-    )
-    L = (W + W.T).tocsr()
-    L.sort_indices()
-    return L
-
-
-def _blocks(V: np.ndarray, F: np.ndarray, nondegenerate: bool = True, block: int | None = None):
-    """Yield the :class:`_Geometry` of consecutive blocks of faces of a validated mesh.
-
-    Each block's ``start`` attribute is the index of its first face. With ``nondegenerate``,
-    faces of (numerically) zero area are refused with the rule and the message of
-    ``as_mesh(..., nondegenerate=True)``: the areas are needed anyway, so they are computed here
-    once instead of a second time inside ``as_mesh``.
-    """
-    block = _BLOCK if block is None else max(int(block), 1)
-    VT = np.ascontiguousarray(V.T)
-    # squared bounding-box diagonal, from the contiguous rows (a column reduction of V is slow)
-    scale = float(np.sum((VT.max(axis=1) - VT.min(axis=1)) ** 2))
-    limit = 2e-14 * max(scale, np.finfo(float).tiny)
-    for start in range(0, F.shape[0], block):
-        g = _Geometry(V, F[start : start + block], VT)
-        g.start = start
-        if nondegenerate and np.any(g.dbl <= limit):
-            as_mesh(V, F, nondegenerate=True)  # raises, naming the first zero-area face
-            raise DDGInputError("F has faces of zero area")  # not reached while the rules agree
-        yield g
-
-
-def _geometry(V, F, nondegenerate: bool = True) -> _Geometry:
-    """Validate ``(V, F)`` and return the :class:`_Geometry` of all its faces."""
-    V, F = as_mesh(V, F)
-    return next(_blocks(V, F, nondegenerate, block=F.shape[0]))
-
-
-def _face_values(V, F, values, rows: int | None = None, nondegenerate: bool = True):
-    """``values(g)`` of every block of a validated mesh: (m,) or (rows, m) float64.
-
-    ``values(g)`` returns the (m_block,) or (rows, m_block) values of the faces of block ``g``.
-    """
-    out = np.empty(F.shape[0] if rows is None else (rows, F.shape[0]))
-    for g in _blocks(V, F, nondegenerate):
-        out[..., g.start : g.start + g.m] = values(g)
-    return out
-
-
-class _CornerSums:
-    """Collect per-corner values block by block, then sum them into vertices in one go.
-
-    ``add(g, j, values)`` stores the (3, m_block) values of quantity ``j`` for block ``g``;
-    ``sums()`` returns the (k, n) vertex sums (one ``np.bincount`` per quantity) and
-    ``add_sums_to(total)`` adds them to an array in place. It covers the
-    faces ``start:stop`` (default all); ``values[j][:, f - start]`` belongs to face ``f``.
-    """
-
-    def __init__(self, F: np.ndarray, n: int, k: int, start: int = 0, stop: int | None = None):
-        self.F, self.n = F[start:stop], n
-        self.start = start
-        self.stop = start + self.F.shape[0]
-        self.values = [np.empty((3, self.F.shape[0])) for _ in range(k)]
-
-    def add(self, g: _Geometry, j: int, values: np.ndarray) -> None:
-        self.values[j][:, g.start - self.start : g.start - self.start + g.m] = values
-
-    def sums(self) -> np.ndarray:
-        total = np.zeros((len(self.values), self.n))
-        self.add_sums_to(total)
-        return total
-
-    def add_sums_to(self, total: np.ndarray) -> None:
-        """Add the (k, n) vertex sums of the collected values to ``total``, in place."""
-        idx = self.F.T.ravel()  # corner-major, like the values
-        for j, v in enumerate(self.values):
-            total[j] += np.bincount(idx, weights=v.ravel(), minlength=self.n)
-
-
-def _vertex_sums(V: np.ndarray, F: np.ndarray, corner_values, k: int, nondegenerate: bool = True):
-    """(k, n) vertex sums of the k per-corner (3, m) arrays ``corner_values(g)`` returns.
-
-    ``V, F`` must be validated already; the faces are processed block by block, and their
-    values summed into the vertices every ``_CHUNK`` faces.
-    """
-    total = np.zeros((k, V.shape[0]))
-    acc = None
-    for g in _blocks(V, F, nondegenerate):
-        if acc is None or g.start + g.m > acc.stop:
-            if acc is not None:
-                acc.add_sums_to(total)
-            acc = _CornerSums(F, V.shape[0], k, g.start, g.start + max(_CHUNK, g.m))
-        for j, values in enumerate(corner_values(g)):
-            acc.add(g, j, values)
-    acc.add_sums_to(total)
-    return total
-
-
-def _unit_normals(S: np.ndarray, weight: np.ndarray) -> np.ndarray:
-    """Normalize summed vertex normals S (3, n) with total weights (n,); 0 where weight is 0."""
-    length = np.sqrt(_dot(S, S))
-    used = weight > 0
-    cancel = used & (length <= 1e-12 * weight)
-    if cancel.any():
-        i = int(np.flatnonzero(cancel)[0])
-        raise DDGInputError(
-            f"the face normals around {int(cancel.sum())} vertex/vertices cancel out, so no "
-            "vertex normal is defined there (folded or inconsistently oriented faces); first "
-            f"is vertex {i}"
-        )
-    return np.divide(S, length, out=np.zeros_like(S), where=used)
-
-
-# ---------------------------------------------------------------------------------------------
-# public API
-# ---------------------------------------------------------------------------------------------
+def _norm(x: np.ndarray) -> np.ndarray:
+    return np.linalg.norm(x, axis=-1)
 
 
 def face_areas(V, F) -> np.ndarray:
@@ -344,7 +105,10 @@ def face_areas(V, F) -> np.ndarray:
     array([0.5])
     """
     V, F = as_mesh(V, F)
-    return _face_values(V, F, lambda g: 0.5 * g.dbl, nondegenerate=False)
+    if F.shape[0] > _fused.BLOCK:  # a large mesh: the same formula, block by block
+        return _fused.face_areas(V, F)
+    x0, x1, x2 = V[F[:, 0]], V[F[:, 1]], V[F[:, 2]]
+    return 0.5 * _norm(np.cross(x1 - x0, x2 - x0))
 
 
 def face_normals(V, F) -> np.ndarray:
@@ -376,7 +140,12 @@ def face_normals(V, F) -> np.ndarray:
     array([[0., 0., 1.]])
     """
     V, F = as_mesh(V, F)
-    return np.ascontiguousarray(_face_values(V, F, lambda g: g.normals, rows=3).T)
+    if F.shape[0] > _fused.BLOCK:
+        return _fused.face_normals(V, F)
+    require_nondegenerate(V, F)
+    x0, x1, x2 = V[F[:, 0]], V[F[:, 1]], V[F[:, 2]]
+    c = np.cross(x1 - x0, x2 - x0)
+    return c / _norm(c)[:, None]
 
 
 def corner_angles(V, F) -> np.ndarray:
@@ -407,7 +176,11 @@ def corner_angles(V, F) -> np.ndarray:
     array([[90., 45., 45.]])
     """
     V, F = as_mesh(V, F)
-    return np.ascontiguousarray(_face_values(V, F, lambda g: g.angles, rows=3).T)
+    if F.shape[0] > _fused.BLOCK:
+        return _fused.corner_angles(V, F)
+    require_nondegenerate(V, F)
+    a, b = _corner_edges(V, F)
+    return np.arctan2(_norm(np.cross(a, b)), np.sum(a * b, axis=2))
 
 
 def cotangent_weights(V, F) -> np.ndarray:
@@ -440,7 +213,113 @@ def cotangent_weights(V, F) -> np.ndarray:
     array([[0., 1., 1.]])
     """
     V, F = as_mesh(V, F)
-    return np.ascontiguousarray(_face_values(V, F, lambda g: g.cot, rows=3).T)
+    if F.shape[0] > _fused.BLOCK:
+        return _fused.cotangents(V, F)
+    require_nondegenerate(V, F)
+    a, b = _corner_edges(V, F)
+    return np.sum(a * b, axis=2) / _norm(np.cross(a, b))
+
+
+def squared_edge_lengths(V, F) -> np.ndarray:
+    """Squared length of the edge opposite each corner: the intrinsic data of a mesh.
+
+    Parameters
+    ----------
+    V : (n, 3) float64
+        Vertex positions.
+    F : (m, 3) int64
+        Triangles.
+
+    Returns
+    -------
+    l2 : (m, 3) float64
+        ``l2[f, i]`` is :math:`\\ell_i^2 = \\lVert x_{i+2} - x_{i+1} \\rVert^2`, the squared
+        length of the edge opposite corner ``F[f, i]``. Units of length².
+
+    Notes
+    -----
+    The edge lengths determine everything intrinsic about a face: its angles by the law of
+    cosines, :math:`\\cos\\theta_i = (\\ell_{i+1}^2 + \\ell_{i+2}^2 - \\ell_i^2) /
+    (2\\ell_{i+1}\\ell_{i+2})`, its area, and so the cotan Laplacian, the mass matrices and the
+    angle defect, which do not change under any motion of the mesh that keeps them.
+
+    Examples
+    --------
+    >>> squared_edge_lengths([[0, 0, 0], [1, 0, 0], [0, 1, 0]], [[0, 1, 2]])
+    array([[2., 1., 1.]])
+    """
+    V, F = as_mesh(V, F)
+    if F.shape[0] > _fused.BLOCK:
+        return _fused.squared_edge_lengths(V, F)
+    e = V[F[:, [2, 0, 1]]] - V[F[:, [1, 2, 0]]]  # the edge opposite corner i
+    return np.sum(e * e, axis=2)
+
+
+def vertex_sums(F, corner_values, n) -> np.ndarray:
+    """Sum per-corner values into the vertices: the scatter behind every vertex quantity.
+
+    Parameters
+    ----------
+    F : (m, 3) int64
+        Triangles with indices in ``0..n-1``.
+    corner_values : (m, 3) float64
+        One value per corner, column ``i`` at corner ``F[:, i]`` (an angle, a share of the
+        face's area, a weight ...).
+    n : int
+        Number of vertices (``len(V)``).
+
+    Returns
+    -------
+    (n,) float64
+        :math:`s_v = \\sum_{(f, i)\\,:\\,F_{fi} = v} c_{fi}`, the sum over the corners at vertex
+        v; 0 at vertices no face uses.
+
+    Notes
+    -----
+    One ``np.bincount`` over the 3m corners. The angle defect is ``2π`` minus the vertex sums
+    of the corner angles, a lumped mass matrix the vertex sums of the corners' shares of area.
+
+    Examples
+    --------
+    >>> vertex_sums([[0, 1, 2], [0, 2, 3]], [[1.0, 2.0, 3.0], [4.0, 5.0, 6.0]], 5)
+    array([5., 2., 8., 6., 0.])
+    """
+    n = as_positive_int(n, "n")
+    F = as_faces(F, n, "F")
+    values = as_corner_values(corner_values, F.shape[0], "corner_values")
+    return np.bincount(F.ravel(), weights=values.ravel(), minlength=n)
+
+
+def _normal_weights(V: np.ndarray, F: np.ndarray, weighting: str) -> np.ndarray:
+    """The weight α_T of face T at each of its corners, (m, 3)."""
+    if weighting == "uniform":
+        return np.ones(F.shape)
+    if weighting == "area":
+        return np.repeat(face_areas(V, F)[:, None], 3, axis=1)
+    if weighting == "angle":
+        return corner_angles(V, F)
+    # Max's weight sin θ / (|a| |b|) = 2A / (|a|² |b|²), a and b the edges leaving the corner:
+    # the edges opposite the two other corners
+    l2 = squared_edge_lengths(V, F)
+    return 2.0 * face_areas(V, F)[:, None] / (l2[:, [1, 2, 0]] * l2[:, [2, 0, 1]])
+
+
+def _unit(S: np.ndarray, weight: np.ndarray) -> np.ndarray:
+    """Normalize summed vertex normals S (n, 3) with total weights (n,); 0 where weight is 0.
+
+    Refuses vertices where the weighted face normals (nearly) cancel: no normal is defined there.
+    """
+    length = _norm(S)
+    used = weight > 0
+    cancel = used & (length <= 1e-12 * weight)
+    if cancel.any():
+        i = int(np.flatnonzero(cancel)[0])
+        raise DDGInputError(
+            f"the face normals around {int(cancel.sum())} vertex/vertices cancel out, so no "
+            "vertex normal is defined there (folded or inconsistently oriented faces); first "
+            f"is vertex {i}"
+        )
+    return np.divide(S, length[:, None], out=np.zeros_like(S), where=used[:, None])
 
 
 def vertex_normals(V, F, weighting: str = "angle") -> np.ndarray:
@@ -500,8 +379,15 @@ def vertex_normals(V, F, weighting: str = "angle") -> np.ndarray:
     """
     V, F = as_mesh(V, F)
     check_choice(weighting, "weighting", NORMAL_WEIGHTINGS)
-    S = _vertex_sums(V, F, lambda g: g.normal_terms(weighting), 4)
-    return np.ascontiguousarray(_unit_normals(S[:3], S[3]).T)
+    n = V.shape[0]
+    if F.shape[0] > _fused.BLOCK:  # the same sums, block by block
+        S, total = _fused.vertex_normal_sums(V, F, weighting)
+    else:
+        N = face_normals(V, F)  # n_T
+        alpha = _normal_weights(V, F, weighting)  # α_T at each corner of T
+        S = np.column_stack([vertex_sums(F, alpha * N[:, [k]], n) for k in range(3)])
+        total = vertex_sums(F, alpha, n)
+    return _unit(S, total)  # Σ α_T n_T / |Σ α_T n_T|
 
 
 def gradient(V, F) -> sp.csr_matrix:
@@ -545,18 +431,16 @@ def gradient(V, F) -> sp.csr_matrix:
     >>> G @ np.array([0.0, 2.0, 3.0])   # u = 2x + 3y
     array([2., 3., 0.])
     """
-    g = _geometry(V, F)
-    n, m = g.n, g.m
-    N = g.normals
-    rows, cols, vals = [], [], []
-    for i, e in enumerate(g.edges):  # corner i: ∇λ_i = n × e_i / 2A
-        grad = _cross(N, e) / g.dbl
-        rows.append(np.arange(3 * m))
-        cols.append(np.tile(g.FT[i], 3))
-        vals.append(grad.ravel())
-    G = sp.csr_matrix(
-        (np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=(3 * m, n)
-    )
+    V, F = as_mesh(V, F, nondegenerate=True)
+    n, m = V.shape[0], F.shape[0]
+    x = V[F]
+    e = x[:, [2, 0, 1]] - x[:, [1, 2, 0]]  # e[f, i]: the edge opposite corner i
+    c = np.cross(e[:, 1], e[:, 2])  # 2A n_T
+    # ∇λ_i = n_T × e_i / 2A = c × e_i / |c|², as (m, corner i, coordinate k)
+    grad = np.cross(c[:, None, :], e) / np.sum(c * c, axis=1)[:, None, None]
+    rows = np.repeat(np.arange(3 * m), 3)  # row k m + f: coordinate k of face f, once per corner
+    cols = np.tile(F.ravel(), 3)
+    G = sp.csr_matrix((grad.transpose(2, 0, 1).ravel(), (rows, cols)), shape=(3 * m, n))
     G.sort_indices()
     return G
 
@@ -606,12 +490,11 @@ def uniform_laplacian(F, n, normalized: bool = False) -> sp.csr_matrix:
     """
     n = as_positive_int(n, "n")
     F = as_faces(F, n, "F")
-    if not isinstance(normalized, (bool, np.bool_)):
-        raise DDGInputError(f"normalized should be True or False, got {normalized!r}")
+    normalized = as_bool(normalized, "normalized")
     E = edges(F)
     rows = np.concatenate([E[:, 0], E[:, 1]])
     cols = np.concatenate([E[:, 1], E[:, 0]])
-    A = sp.coo_matrix((np.ones(rows.size), (rows, cols)), shape=(n, n)).tocsr()
+    A = sp.csr_matrix((np.ones(rows.size), (rows, cols)), shape=(n, n))
     deg = np.bincount(rows, minlength=n).astype(np.float64)
     if normalized:
         inv = np.divide(1.0, deg, out=np.zeros(n), where=deg > 0)
@@ -663,7 +546,7 @@ def cotan_laplacian(V, F) -> sp.csr_matrix:
     ----------
     U. Pinkall and K. Polthier, "Computing discrete minimal surfaces and their conjugates",
     Experimental Mathematics 2(1), 1993. M. Meyer, M. Desbrun, P. Schröder and A. H. Barr,
-    "Discrete differential-geometry operators for triangulated 2-manifolds", VisMath 2002.
+    "Discrete differential-geometry operators for triangulated 2-manifolds", Visualization and Mathematics III, Springer, 2003.
 
     Examples
     --------
@@ -676,8 +559,61 @@ def cotan_laplacian(V, F) -> sp.csr_matrix:
            [ 0.5,  0. , -0.5]])
     """
     V, F = as_mesh(V, F)
-    half_cot = _face_values(V, F, lambda g: 0.5 * g.cot, rows=3)
-    return _cotan_matrix(np.ascontiguousarray(F.T), V.shape[0], half_cot)
+    n = V.shape[0]
+    w = 0.5 * cotangent_weights(V, F)  # ½ cot θ_i: the weight of the edge opposite corner i,
+    i, j = F[:, [1, 2, 0]].ravel(), F[:, [2, 0, 1]].ravel()  # which runs from vertex i to j
+    W = sp.csr_matrix((w.ravel(), (i, j)), shape=(n, n))  # one entry per corner, summed per edge
+    W = W + W.T  # L_ij = ½ (cot α_ij + cot β_ij)
+    L = W - sp.diags(np.asarray(W.sum(axis=1)).ravel())  # L_ii = −Σ_j L_ij
+    return L.tocsr()
+
+
+def corner_areas(V, F, kind: str = "mixed") -> np.ndarray:
+    """The share of each face's area that goes to each of its corners: the cells of the vertices.
+
+    Parameters
+    ----------
+    V : (n, 3) float64
+        Vertex positions.
+    F : (m, 3) int64
+        Triangles; faces of zero area are rejected (except with ``"barycentric"``).
+    kind : {"mixed", "barycentric", "voronoi"}
+        How each face's area is shared among its three corners, see :func:`mass_matrix`.
+
+    Returns
+    -------
+    (m, 3) float64
+        ``a[f, i]``, the part of face f in the cell of vertex ``F[f, i]``; each row sums to the
+        face's area. Units of length².
+
+    Notes
+    -----
+    At corner i of face ijk: :math:`A_T / 3` (barycentric); the circumcentric (Voronoi) share
+    :math:`\\tfrac18(\\lVert e_{ij}\\rVert^2\\cot\\theta_k + \\lVert e_{ik}\\rVert^2\\cot\\theta_j)`
+    (voronoi); the Voronoi share in a non-obtuse triangle, and in an obtuse one :math:`A_T/2` at
+    the obtuse corner and :math:`A_T/4` at each other corner (mixed, Meyer et al. 2003).
+
+    Examples
+    --------
+    >>> corner_areas([[0, 0, 0], [1, 0, 0], [0, 1, 0]], [[0, 1, 2]])
+    array([[0.25 , 0.125, 0.125]])
+    """
+    check_choice(kind, "kind", MASS_KINDS)
+    V, F = as_mesh(V, F)
+    if F.shape[0] > _fused.BLOCK:
+        return _fused.corner_areas(V, F, kind)
+    A = face_areas(V, F)[:, None]
+    if kind == "barycentric":
+        return np.repeat(A / 3.0, 3, axis=1)
+    cot = cotangent_weights(V, F)
+    # corner i: (|e_{i,i+1}|² cot θ_{i+2} + |e_{i,i+2}|² cot θ_{i+1}) / 8, where the edge
+    # e_{i,i+1} is the one opposite corner i + 2
+    w = squared_edge_lengths(V, F) * cot
+    voronoi = (w[:, [1, 2, 0]] + w[:, [2, 0, 1]]) / 8.0
+    if kind == "voronoi":
+        return voronoi
+    obtuse = cot < 0  # in an obtuse triangle: A/2 to the obtuse corner, A/4 to the other two
+    return np.where(obtuse.any(axis=1)[:, None], np.where(obtuse, A / 2, A / 4), voronoi)
 
 
 def mass_matrix(V, F, kind: str = "mixed") -> sp.csr_matrix:
@@ -721,7 +657,7 @@ def mass_matrix(V, F, kind: str = "mixed") -> sp.csr_matrix:
     References
     ----------
     M. Meyer, M. Desbrun, P. Schröder and A. H. Barr, "Discrete differential-geometry operators
-    for triangulated 2-manifolds", VisMath 2002 (Section 3.3 and Figure 4: the mixed area).
+    for triangulated 2-manifolds", Visualization and Mathematics III, Springer, 2003 (Section 3.3 and Figure 4: the mixed area).
 
     Examples
     --------
@@ -735,8 +671,7 @@ def mass_matrix(V, F, kind: str = "mixed") -> sp.csr_matrix:
     """
     check_choice(kind, "kind", MASS_KINDS)
     V, F = as_mesh(V, F)
-    masses = _vertex_sums(V, F, lambda g: [g.corner_areas(kind)], 1, kind != "barycentric")[0]
-    return sp.diags(masses, format="csr")
+    return sp.diags(vertex_sums(F, corner_areas(V, F, kind), V.shape[0]), format="csr")
 
 
 def dirichlet_energy(V, F, u) -> float | np.ndarray:
@@ -771,10 +706,9 @@ def dirichlet_energy(V, F, u) -> float | np.ndarray:
     >>> float(dirichlet_energy(V, [[0, 1, 2]], [0.0, 1.0, 0.0]))
     0.25
     """
-    g = _geometry(V, F)
-    u = as_vertex_values(u, g.n, "u")
-    Lu = g.cotan_laplacian() @ u
-    energy = -0.5 * np.sum(u * Lu, axis=0)
+    V, F = as_mesh(V, F)
+    u = as_vertex_values(u, V.shape[0], "u")
+    energy = -0.5 * np.sum(u * (cotan_laplacian(V, F) @ u), axis=0)
     return float(energy) if u.ndim == 1 else energy
 
 
@@ -806,7 +740,7 @@ def mean_edge_length(V, F) -> float:
     """
     V, F = as_mesh(V, F)
     E = edges(F)
-    return float(np.linalg.norm(V[E[:, 0]] - V[E[:, 1]], axis=1).mean())
+    return float(_norm(V[E[:, 0]] - V[E[:, 1]]).mean())
 
 
 def edge_cotan_weights(V, F) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -854,13 +788,13 @@ def edge_cotan_weights(V, F) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     ([[0, 1], [0, 2], [1, 2]], array([0.5, 0.5, 0. ]), array([45., 45., 90.]))
     """
     V, F = as_mesh(V, F)
-    values = _face_values(V, F, lambda g: np.concatenate([0.5 * g.cot, g.angles]), rows=6)
-    t = _topology(F)
-    m, k = F.shape[0], t.E.shape[0]
-    # half-edge i*m + f runs from corner i to corner i+1, so corner i faces half-edge (i+1) % 3
-    opposite = t.he_edge.reshape(3, m)[[1, 2, 0]].ravel()
-    w = np.bincount(opposite, weights=values[:3].ravel(), minlength=k)
-    angle_sum = np.bincount(opposite, weights=values[3:].ravel(), minlength=k)
+    t = half_edges(F)
+    k = t.E.shape[0]
+    # half-edge i m + f runs from corner i to corner i + 1 of face f, so corner i faces
+    # half-edge (i + 1) % 3: the edge opposite each corner, (m, 3)
+    opposite = t.he_edge.reshape(3, -1)[[1, 2, 0]].T.ravel()
+    w = np.bincount(opposite, weights=0.5 * cotangent_weights(V, F).ravel(), minlength=k)
+    angle_sum = np.bincount(opposite, weights=corner_angles(V, F).ravel(), minlength=k)
     return t.E, w, angle_sum
 
 
@@ -937,9 +871,5 @@ def enclosed_volume(V, F) -> float:
     (2.666667, 2.666667)
     """
     V, F = as_mesh(V, F)
-
-    def cones(g):
-        X = [g.at_corner(g.VT, i) for i in range(3)]
-        return _dot(X[0], _cross(X[1], X[2]))
-
-    return float(_face_values(V, F, cones, nondegenerate=False).sum() / 6.0)
+    x0, x1, x2 = V[F[:, 0]], V[F[:, 1]], V[F[:, 2]]
+    return float(np.sum(x0 * np.cross(x1, x2)) / 6.0)

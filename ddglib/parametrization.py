@@ -32,9 +32,17 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from .mesh import _disk_and_boundary
 from .operators import cotan_laplacian, dirichlet_energy, uniform_laplacian
-from .validation import DDGInputError, as_mesh, as_vertices, check_choice
+from .validation import (
+    DDGInputError,
+    as_bool,
+    as_mesh,
+    as_vertex_uv,
+    as_vertices,
+    check_choice,
+    disk_boundary,
+    require_used_vertices,
+)
 
 __all__ = [
     "tutte_embedding",
@@ -62,15 +70,8 @@ def _disk(V, F) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     counter-clockwise onto a circle gives positively oriented triangles.
     """
     V, F = as_mesh(V, F, nondegenerate=True)
-    V, F, loop = _disk_and_boundary(V, F)
-    used = np.zeros(V.shape[0], dtype=bool)
-    used[F.ravel()] = True
-    if not used.all():
-        first = int(np.flatnonzero(~used)[0])
-        raise DDGInputError(
-            f"V has {int((~used).sum())} vertex(es) that no face uses (first is {first}); they "
-            "have no place in a parametrization: drop them with remove_unreferenced(V, F)"
-        )
+    loop = disk_boundary(V, F)
+    require_used_vertices(V, F, "they have no place in a parametrization")
     return V, F, loop
 
 
@@ -459,16 +460,9 @@ def conformal_energy(V, F, UV) -> float:
     0.0625
     """
     V, F, loop = _disk(V, F)
-    UV = _as_uv(UV, V.shape[0])
+    UV = as_vertex_uv(UV, V.shape[0])
     z = UV[:, 0] + 1j * UV[:, 1]
     return float(np.vdot(z, _conformal_form(V, F, loop) @ z).real)
-
-
-def _as_uv(UV, n) -> np.ndarray:
-    UV = as_vertices(UV, "UV", dim=2)
-    if UV.shape[0] != n:
-        raise DDGInputError(f"UV should have one row per vertex, shape ({n}, 2), got {UV.shape}")
-    return UV
 
 
 # ---------------------------------------------------------------------------------------------
@@ -596,9 +590,8 @@ def map_distortion(V, F, UV, normalize: bool = True) -> MapDistortion:
     (1.0, 0.5, 2.0, False)
     """
     V, F = as_mesh(V, F, nondegenerate=True)
-    UV = _as_uv(UV, V.shape[0])
-    if not isinstance(normalize, (bool, np.bool_)):
-        raise DDGInputError(f"normalize should be True or False, got {normalize!r}")
+    UV = as_vertex_uv(UV, V.shape[0])
+    normalize = as_bool(normalize, "normalize")
     e1 = V[F[:, 1]] - V[F[:, 0]]
     e2 = V[F[:, 2]] - V[F[:, 0]]
     normal = np.cross(e1, e2)

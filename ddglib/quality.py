@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .operators import corner_angles, face_areas
+from .operators import corner_angles, face_areas, squared_edge_lengths
 from .validation import as_mesh
 
 __all__ = ["TriangleQuality", "triangle_quality"]
@@ -125,11 +125,7 @@ def triangle_quality(V, F) -> TriangleQuality:
     V, F = as_mesh(V, F, nondegenerate=True)
     angles = corner_angles(V, F)
     area = face_areas(V, F)
-    # length of the edge opposite corner i
-    lengths = np.stack(
-        [np.linalg.norm(V[F[:, (i + 2) % 3]] - V[F[:, (i + 1) % 3]], axis=1) for i in range(3)],
-        axis=1,
-    )
+    lengths = np.sqrt(squared_edge_lengths(V, F))  # of the edge opposite each corner
     a, b, c = lengths.T
     s = 0.5 * (a + b + c)
     circumradius = a * b * c / (4.0 * area)

@@ -22,7 +22,16 @@ from collections.abc import Callable
 import numpy as np
 
 from .mesh import require_manifold
-from .validation import DDGInputError, as_positive_int, as_vertices, check_choice
+from .validation import (
+    DDGInputError,
+    as_bool,
+    as_directions,
+    as_mask,
+    as_number,
+    as_positive_int,
+    as_vertices,
+    check_choice,
+)
 
 __all__ = [
     "icosphere",
@@ -36,26 +45,6 @@ __all__ = [
     "genus_surface",
     "perturb",
 ]
-
-
-def _as_positive_float(x, name: str, allow_zero: bool = False) -> float:
-    """Return ``x`` as a finite float > 0 (or >= 0 with ``allow_zero``)."""
-    if isinstance(x, bool) or not isinstance(x, (int, float, np.integer, np.floating)):
-        raise DDGInputError(f"{name} should be a positive number, got {x!r}")
-    v = float(x)
-    if not np.isfinite(v) or v < 0 or (v == 0 and not allow_zero):
-        bound = ">= 0" if allow_zero else "> 0"
-        raise DDGInputError(f"{name} should be a finite number {bound}, got {x!r}")
-    return v
-
-
-def _as_float(x, name: str) -> float:
-    if isinstance(x, bool) or not isinstance(x, (int, float, np.integer, np.floating)):
-        raise DDGInputError(f"{name} should be a real number, got {x!r}")
-    v = float(x)
-    if not np.isfinite(v):
-        raise DDGInputError(f"{name} should be finite, got {x!r}")
-    return v
 
 
 def _grid_faces(n_u: int, n_v: int, periodic_u: bool, periodic_v: bool) -> np.ndarray:
@@ -141,7 +130,7 @@ def icosphere(subdivisions: int = 3, radius: float = 1.0) -> tuple[np.ndarray, n
     2.0
     """
     s = as_positive_int(subdivisions, "subdivisions", minimum=0)
-    r = _as_positive_float(radius, "radius")
+    r = as_number(radius, "radius", positive=True)
     if s > 9:
         raise DDGInputError(f"subdivisions should be at most 9 (20 * 4**9 = 5.2M faces), got {s}")
     V, F = _icosahedron()
@@ -203,7 +192,7 @@ def uv_sphere(
     """
     n_lat = as_positive_int(n_lat, "n_lat", minimum=2)
     n_lon = as_positive_int(n_lon, "n_lon", minimum=3)
-    r = _as_positive_float(radius, "radius")
+    r = as_number(radius, "radius", positive=True)
     theta = np.pi * np.arange(1, n_lat) / n_lat
     phi = 2.0 * np.pi * np.arange(n_lon) / n_lon
     T, P = np.meshgrid(theta, phi, indexing="ij")
@@ -275,14 +264,13 @@ def torus(
     >>> np.round(UV[5] / np.pi, 6)                   # vertex 1 * 4 + 1: u = 2π/8, v = 2π/4
     array([0.25, 0.5 ])
     """
-    R = _as_positive_float(R, "R")
-    r = _as_positive_float(r, "r")
+    R = as_number(R, "R", positive=True)
+    r = as_number(r, "r", positive=True)
     if r >= R:
         raise DDGInputError(f"torus needs 0 < r < R (a ring torus); got R={R}, r={r}")
     n_major = as_positive_int(n_major, "n_major", minimum=3)
     n_minor = as_positive_int(n_minor, "n_minor", minimum=3)
-    if not isinstance(return_uv, (bool, np.bool_)):
-        raise DDGInputError(f"return_uv should be True or False, got {return_uv!r}")
+    return_uv = as_bool(return_uv, "return_uv")
     u = 2.0 * np.pi * np.arange(n_major) / n_major
     v = 2.0 * np.pi * np.arange(n_minor) / n_minor
     U, W = np.meshgrid(u, v, indexing="ij")
@@ -331,8 +319,8 @@ def cylinder(
     >>> float(V[:, 2].min()), float(V[:, 2].max())
     (-1.0, 1.0)
     """
-    r = _as_positive_float(radius, "radius")
-    h = _as_positive_float(height, "height")
+    r = as_number(radius, "radius", positive=True)
+    h = as_number(height, "height", positive=True)
     n_around = as_positive_int(n_around, "n_around", minimum=3)
     n_height = as_positive_int(n_height, "n_height", minimum=1)
     theta = 2.0 * np.pi * np.arange(n_around) / n_around
@@ -381,7 +369,7 @@ def disk(
     if n_around is None:
         n_around = 6 * n_rings
     n_around = as_positive_int(n_around, "n_around", minimum=3)
-    r = _as_positive_float(radius, "radius")
+    r = as_number(radius, "radius", positive=True)
     k = np.arange(1, n_rings + 1)
     counts = np.maximum(3, np.rint(k * n_around / n_rings).astype(np.int64))
     counts[-1] = n_around
@@ -453,9 +441,9 @@ def helicoid(
     >>> V.shape, F.shape
     ((12, 3), (12, 3))
     """
-    w = _as_positive_float(width, "width")
-    turns = _as_positive_float(turns, "turns")
-    c = _as_positive_float(pitch, "pitch")
+    w = as_number(width, "width", positive=True)
+    turns = as_number(turns, "turns", positive=True)
+    c = as_number(pitch, "pitch", positive=True)
     n_u = as_positive_int(n_u, "n_u", minimum=1)
     n_v = as_positive_int(n_v, "n_v", minimum=1)
     s = np.linspace(-w, w, n_u + 1)
@@ -503,8 +491,8 @@ def catenoid(
     >>> V.shape, F.shape
     ((12, 3), (16, 3))
     """
-    c = _as_positive_float(c, "c")
-    h = _as_positive_float(height, "height")
+    c = as_number(c, "c", positive=True)
+    h = as_number(height, "height", positive=True)
     n_around = as_positive_int(n_around, "n_around", minimum=3)
     n_height = as_positive_int(n_height, "n_height", minimum=1)
     theta = 2.0 * np.pi * np.arange(n_around) / n_around
@@ -596,7 +584,7 @@ def implicit_surface(
             f"bounds should have max > min on every axis, got min {b[0]} and max {b[1]}"
         )
     res = as_positive_int(resolution, "resolution", minimum=4)
-    level = _as_float(level, "level")
+    level = as_number(level, "level")
     n_smooth = as_positive_int(smooth_iterations, "smooth_iterations", minimum=0)
     try:
         from skimage.measure import marching_cubes
@@ -755,8 +743,8 @@ def genus_surface(
     if g > 4:
         raise DDGInputError(f"genus should be 0, 1, 2, 3 or 4, got {g}")
     res = as_positive_int(resolution, "resolution", minimum=4)
-    R = _as_positive_float(R, "R")
-    r = _as_positive_float(r, "r")
+    R = as_number(R, "R", positive=True)
+    r = as_number(r, "r", positive=True)
     if g >= 1 and not r < R / 2:
         raise DDGInputError(
             f"genus_surface needs 0 < r < R/2 so the holes stay open; got R={R}, r={r}"
@@ -797,48 +785,6 @@ def genus_surface(
 # --------------------------------------------------------------------------------------------
 
 PERTURB_DISTRIBUTIONS = ("ball", "normal", "box")
-
-
-def _vertex_directions(N, n: int, d: int, name: str, shared: bool = False) -> np.ndarray:
-    """Validate (n, d) direction vectors and return them normalized; refuse zero rows.
-
-    With ``shared``, a single (d,) vector is accepted and used for every vertex.
-    """
-    if shared and np.ndim(N) == 1:
-        N = np.broadcast_to(np.asarray(N), (n, np.size(N)))
-    N = as_vertices(N, name, dim=d)
-    if N.shape[0] != n:
-        raise DDGInputError(
-            f"{name} should have one row per vertex, shape ({n}, {d}); got {N.shape}"
-        )
-    length = np.linalg.norm(N, axis=1)
-    if np.any(length == 0):
-        i = int(np.flatnonzero(length == 0)[0])
-        raise DDGInputError(f"{name} has {int((length == 0).sum())} zero row(s); first is row {i}")
-    return N / length[:, None]
-
-
-def _vertex_mask(fixed, n: int) -> np.ndarray:
-    """A boolean (n,) mask from a mask or from a list of vertex indices."""
-    a = np.asarray(fixed)
-    if a.dtype == bool:
-        if a.shape != (n,):
-            raise DDGInputError(f"fixed should be a boolean mask of shape ({n},), got {a.shape}")
-        return a
-    if a.dtype.kind not in "iu" or a.ndim != 1:
-        raise DDGInputError(
-            "fixed should be a boolean mask of the vertices or a 1-D array of vertex indices, "
-            f"got shape {a.shape} and dtype {a.dtype}"
-        )
-    bad = a[(a < 0) | (a >= n)]
-    if bad.size:
-        raise DDGInputError(
-            f"fixed holds vertex index {int(bad[0])}, but V has {n} vertices "
-            f"(valid indices are 0..{n - 1})"
-        )
-    mask = np.zeros(n, dtype=bool)
-    mask[a] = True
-    return mask
 
 
 def perturb(
@@ -907,7 +853,7 @@ def perturb(
     """
     V = as_vertices(V, "V", dim=(2, 3))
     n, d = V.shape
-    amount = _as_positive_float(amount, "amount", allow_zero=True)
+    amount = as_number(amount, "amount", nonnegative=True)
     check_choice(distribution, "distribution", PERTURB_DISTRIBUTIONS)
     if tangent_to is not None and along is not None:
         raise DDGInputError("give tangent_to or along, not both")
@@ -917,7 +863,7 @@ def perturb(
         )
     if project is not None and not callable(project):
         raise DDGInputError(f"project should be a callable X -> X, got {type(project).__name__}")
-    mask = None if fixed is None else _vertex_mask(fixed, n)
+    mask = None if fixed is None else as_mask(fixed, n, "fixed")
     try:
         rng = np.random.default_rng(seed)
     except (TypeError, ValueError) as err:
@@ -927,14 +873,14 @@ def perturb(
         offset = amount * rng.uniform(-1.0, 1.0, size=(n, d))
     else:
         if along is not None:
-            D = _vertex_directions(along, n, d, "along", shared=True)
+            D = as_directions(along, n, d, "along", shared=True)
             g = rng.standard_normal((n, 1))
             k = 1
         else:
             g = rng.standard_normal((n, d))
             k = d
             if tangent_to is not None:
-                N = _vertex_directions(tangent_to, n, d, "tangent_to", shared=True)
+                N = as_directions(tangent_to, n, d, "tangent_to", shared=True)
                 g -= np.einsum("ij,ij->i", g, N)[:, None] * N  # a Gaussian in the tangent plane
                 k = d - 1
         if distribution == "ball":

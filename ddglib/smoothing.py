@@ -26,8 +26,16 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from .operators import cotan_laplacian, mass_matrix, uniform_laplacian
-from .shapes import _vertex_mask
-from .validation import DDGInputError, as_mesh, as_positive_int, check_choice
+from .validation import (
+    DDGInputError,
+    as_bool,
+    as_mask,
+    as_mesh,
+    as_number,
+    as_positive_int,
+    check_choice,
+    require_used_vertices,
+)
 
 __all__ = ["laplacian_smoothing", "mean_curvature_flow"]
 
@@ -35,32 +43,14 @@ SMOOTHING_KINDS = ("uniform", "cotan")
 FLOW_SCHEMES = ("implicit", "explicit")
 
 
-def _as_bool(x, name: str) -> bool:
-    if not isinstance(x, (bool, np.bool_)):
-        raise DDGInputError(f"{name} should be True or False, got {x!r}")
-    return bool(x)
-
-
-def _as_real(x, name: str, positive: bool) -> float:
-    if isinstance(x, bool) or not isinstance(x, (int, float, np.integer, np.floating)):
-        raise DDGInputError(
-            f"{name} should be a {'positive ' if positive else ''}number, got {x!r}"
-        )
-    v = float(x)
-    if not np.isfinite(v) or (positive and v <= 0) or v == 0:
-        what = "a positive finite number" if positive else "a finite non-zero number"
-        raise DDGInputError(f"{name} should be {what}, got {x!r}")
-    return v
-
-
 class _Run:
     """The loop shared by both flows: trajectory or last positions, progress bar, divergence."""
 
     def __init__(self, V, steps, fixed, trajectory, progress, label):
         self.V0, self.steps, self.label = V, steps, label
-        self.fixed = None if fixed is None else _vertex_mask(fixed, V.shape[0])
-        self.trajectory = _as_bool(trajectory, "trajectory")
-        progress = _as_bool(progress, "progress")
+        self.fixed = None if fixed is None else as_mask(fixed, V.shape[0], "fixed")
+        self.trajectory = as_bool(trajectory, "trajectory")
+        progress = as_bool(progress, "progress")
         self.out = np.empty((steps + 1,) + V.shape) if self.trajectory else None
         if self.trajectory:
             self.out[0] = V
@@ -178,7 +168,7 @@ def laplacian_smoothing(
     ((3, 4, 3), array([0.444444, 0.444444, 0.444444]))
     """
     V, F = as_mesh(V, F)
-    lam = _as_real(lam, "lam", positive=False)
+    lam = as_number(lam, "lam", nonzero=True)
     steps = as_positive_int(steps, "steps")
     check_choice(kind, "kind", SMOOTHING_KINDS)
     run = _Run(
@@ -276,16 +266,10 @@ def mean_curvature_flow(
     0.8946
     """
     V, F = as_mesh(V, F)
-    tau = _as_real(tau, "tau", positive=True)
+    tau = as_number(tau, "tau", positive=True)
     steps = as_positive_int(steps, "steps")
     check_choice(scheme, "scheme", FLOW_SCHEMES)
-    unused = np.bincount(F.ravel(), minlength=V.shape[0]) == 0
-    if unused.any():
-        raise DDGInputError(
-            f"V has {int(unused.sum())} vertices no face uses (first is vertex "
-            f"{int(np.flatnonzero(unused)[0])}); their mass is 0: remove them with "
-            "remove_unreferenced(V, F)"
-        )
+    require_used_vertices(V, F, "their mass is 0")
     run = _Run(
         V, steps, fixed, trajectory, progress, f"mean_curvature_flow ({scheme!r}, tau={tau:g})"
     )

@@ -504,7 +504,7 @@ def test_real_meshes_that_are_not_disks(name):
 
 def test_other_errors():
     V, F = disk(2)
-    with pytest.raises(DDGInputError, match="no face uses"):
+    with pytest.raises(DDGInputError, match="belong to no face"):
         tutte_embedding(np.concatenate([V, [[9.0, 9, 9]]]), F)
     with pytest.raises(DDGInputError, match="boundary must be one of"):
         tutte_embedding(V, F, boundary="chord")
