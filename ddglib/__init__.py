@@ -38,7 +38,7 @@ Large meshes
     times faster and lighter on memory at a million faces.
 """
 
-from .validation import DDGInputError  # noqa: I001  (the order below is the course's)
+from .validation import DDGInputError  # noqa: F401, I001  (the order below is the course's)
 from .mesh import *  # noqa: F401,F403
 from .io import *  # noqa: F401,F403
 from .examples import *  # noqa: F401,F403

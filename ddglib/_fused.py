@@ -46,7 +46,7 @@ def _dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 
 
-def _blocks(V: np.ndarray, F: np.ndarray, block: int, check: bool = True):
+def _blocks(V: np.ndarray, F: np.ndarray, block: int | None, check: bool = True):
     """Yield ``(rows, e, c, dbl)`` for consecutive blocks of faces.
 
     ``rows`` is the slice of the block's faces in ``F``; ``e[i]`` (3, k) the edge opposite
@@ -54,6 +54,7 @@ def _blocks(V: np.ndarray, F: np.ndarray, block: int, check: bool = True):
     ``(v1 − v0) × (v2 − v0) = e_1 × e_2`` and ``dbl`` (k,) its length, twice the area. With
     ``check``, a face of (numerically) zero area is refused.
     """
+    block = BLOCK if block is None else block
     VT = np.ascontiguousarray(V.T)
     limit = zero_area_limit(V)
     for start in range(0, F.shape[0], block):
@@ -72,7 +73,7 @@ def _corner_dots(e: list[np.ndarray]) -> list[np.ndarray]:
     return [-_dot(e[(i + 2) % 3], e[(i + 1) % 3]) for i in range(3)]
 
 
-def _per_face(V, F, fill, shape: tuple, block: int, check: bool = True) -> np.ndarray:
+def _per_face(V, F, fill, shape: tuple, block: int | None, check: bool = True) -> np.ndarray:
     """An (m,) + ``shape`` array filled block by block: ``fill(e, c, dbl, out)`` writes the
     values of the block's faces into ``out``, a corner-major view (``shape`` first)."""
     out = np.empty((F.shape[0],) + shape)
@@ -81,7 +82,7 @@ def _per_face(V, F, fill, shape: tuple, block: int, check: bool = True) -> np.nd
     return out
 
 
-def _vertex_sums(V, F, fill, k: int, block: int, check: bool = True) -> np.ndarray:
+def _vertex_sums(V, F, fill, k: int, block: int | None, check: bool = True) -> np.ndarray:
     """(k, n) sums over the corners at each vertex of k per-corner quantities.
 
     ``fill(rows, e, c, dbl, out)`` writes the values of a block into ``out`` (k, 3, block
@@ -89,6 +90,7 @@ def _vertex_sums(V, F, fill, k: int, block: int, check: bool = True) -> np.ndarr
     ``np.bincount`` per quantity.
     """
     n, m = V.shape[0], F.shape[0]
+    block = BLOCK if block is None else block
     chunk = block * max(1, CHUNK // block)
     total = np.zeros((k, n))
     buf = np.empty((k, 3, min(chunk, m)))
@@ -104,7 +106,7 @@ def _vertex_sums(V, F, fill, k: int, block: int, check: bool = True) -> np.ndarr
     return total
 
 
-def face_areas(V: np.ndarray, F: np.ndarray, block: int = BLOCK) -> np.ndarray:
+def face_areas(V: np.ndarray, F: np.ndarray, block: int | None = None) -> np.ndarray:
     """:func:`ddglib.face_areas`: ``½ |(v1 − v0) × (v2 − v0)|``."""
 
     def fill(e, c, dbl, out):
@@ -113,7 +115,7 @@ def face_areas(V: np.ndarray, F: np.ndarray, block: int = BLOCK) -> np.ndarray:
     return _per_face(V, F, fill, (), block, check=False)
 
 
-def face_normals(V: np.ndarray, F: np.ndarray, block: int = BLOCK) -> np.ndarray:
+def face_normals(V: np.ndarray, F: np.ndarray, block: int | None = None) -> np.ndarray:
     """:func:`ddglib.face_normals`: ``c / |c|``."""
 
     def fill(e, c, dbl, out):
@@ -122,8 +124,8 @@ def face_normals(V: np.ndarray, F: np.ndarray, block: int = BLOCK) -> np.ndarray
     return _per_face(V, F, fill, (3,), block)
 
 
-def corner_angles(V: np.ndarray, F: np.ndarray, block: int = BLOCK) -> np.ndarray:
-    """:func:`ddglib.corner_angles`: ``atan2(|a × b|, a · b)``, ``|a × b| = |c|`` at every corner."""
+def corner_angles(V: np.ndarray, F: np.ndarray, block: int | None = None) -> np.ndarray:
+    """:func:`ddglib.corner_angles`: ``atan2(|a × b|, a · b)``, with ``|a × b| = |c|``."""
 
     def fill(e, c, dbl, out):
         for i, dot in enumerate(_corner_dots(e)):
@@ -132,7 +134,7 @@ def corner_angles(V: np.ndarray, F: np.ndarray, block: int = BLOCK) -> np.ndarra
     return _per_face(V, F, fill, (3,), block)
 
 
-def cotangents(V: np.ndarray, F: np.ndarray, block: int = BLOCK) -> np.ndarray:
+def cotangents(V: np.ndarray, F: np.ndarray, block: int | None = None) -> np.ndarray:
     """:func:`ddglib.cotangent_weights`: ``a · b / |a × b|``."""
 
     def fill(e, c, dbl, out):
@@ -142,7 +144,7 @@ def cotangents(V: np.ndarray, F: np.ndarray, block: int = BLOCK) -> np.ndarray:
     return _per_face(V, F, fill, (3,), block)
 
 
-def squared_edge_lengths(V: np.ndarray, F: np.ndarray, block: int = BLOCK) -> np.ndarray:
+def squared_edge_lengths(V: np.ndarray, F: np.ndarray, block: int | None = None) -> np.ndarray:
     """:func:`ddglib.squared_edge_lengths`: ``|e_i|²``."""
 
     def fill(e, c, dbl, out):
@@ -169,7 +171,7 @@ def _corner_areas(e, dbl, kind: str, out) -> None:
         out[obtuse] = np.broadcast_to(2.0 * quarter, out.shape)[obtuse]
 
 
-def corner_areas(V: np.ndarray, F: np.ndarray, kind: str, block: int = BLOCK) -> np.ndarray:
+def corner_areas(V: np.ndarray, F: np.ndarray, kind: str, block: int | None = None) -> np.ndarray:
     """:func:`ddglib.corner_areas`: the share of each face's area at each corner."""
 
     def fill(e, c, dbl, out):
@@ -178,7 +180,7 @@ def corner_areas(V: np.ndarray, F: np.ndarray, kind: str, block: int = BLOCK) ->
     return _per_face(V, F, fill, (3,), block, check=kind != "barycentric")
 
 
-def vertex_normal_sums(V, F, weighting: str, block: int = BLOCK):
+def vertex_normal_sums(V, F, weighting: str, block: int | None = None):
     """The sums of :func:`ddglib.vertex_normals`: ``Σ α_T n_T`` (n, 3) and ``Σ α_T`` (n,)."""
 
     def fill(rows, e, c, dbl, out):
@@ -201,7 +203,7 @@ def vertex_normal_sums(V, F, weighting: str, block: int = BLOCK):
     return np.ascontiguousarray(S[:3].T), S[3]
 
 
-def vertex_angle_sums(V: np.ndarray, F: np.ndarray, block: int = BLOCK) -> np.ndarray:
+def vertex_angle_sums(V: np.ndarray, F: np.ndarray, block: int | None = None) -> np.ndarray:
     """The sums of :func:`ddglib.angle_defect`: ``Σ_T θ_i^T`` at each vertex (n,)."""
 
     def fill(rows, e, c, dbl, out):
@@ -228,7 +230,7 @@ def tangent_frames(N: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return np.stack(p), np.stack(q)
 
 
-def principal_tensor(V, F, N: np.ndarray, method: str, block: int = BLOCK) -> np.ndarray:
+def principal_tensor(V, F, N: np.ndarray, method: str, block: int | None = None) -> np.ndarray:
     """The per-vertex tensors ``(pp, pq, qq)`` (3, n) of :func:`ddglib.principal_curvatures`
     (``"taubin"`` or ``"rusinkiewicz"``) in the frames ``tangent_frames(N.T)``, from the
     vertex normals ``N`` (n, 3) with Max's weights."""

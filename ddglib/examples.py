@@ -38,7 +38,6 @@ class DDGDownloadError(OSError):
     """Raised when an example mesh cannot be downloaded or its checksum does not match."""
 
 
-
 _GENERATED = {
     "icosphere": (
         "unit sphere, icosphere(3): 642 vertices, 1280 faces, genus 0",

@@ -546,7 +546,8 @@ def cotan_laplacian(V, F) -> sp.csr_matrix:
     ----------
     U. Pinkall and K. Polthier, "Computing discrete minimal surfaces and their conjugates",
     Experimental Mathematics 2(1), 1993. M. Meyer, M. Desbrun, P. Schröder and A. H. Barr,
-    "Discrete differential-geometry operators for triangulated 2-manifolds", Visualization and Mathematics III, Springer, 2003.
+    "Discrete differential-geometry operators for triangulated 2-manifolds", Visualization and
+    Mathematics III, Springer, 2003.
 
     Examples
     --------
@@ -657,7 +658,8 @@ def mass_matrix(V, F, kind: str = "mixed") -> sp.csr_matrix:
     References
     ----------
     M. Meyer, M. Desbrun, P. Schröder and A. H. Barr, "Discrete differential-geometry operators
-    for triangulated 2-manifolds", Visualization and Mathematics III, Springer, 2003 (Section 3.3 and Figure 4: the mixed area).
+    for triangulated 2-manifolds", Visualization and Mathematics III, Springer, 2003 (Section 3.3
+    and Figure 4: the mixed area).
 
     Examples
     --------

@@ -12,7 +12,8 @@ the map has singular values :math:`\sigma_1 \ge \sigma_2`, and the three ideals 
 The three maps here all solve one sparse linear system:
 
 * :func:`tutte_embedding` -- boundary on a circle, every interior vertex the average of its
-  neighbours (positive *convex-combination* weights): never folds (Tutte 1963, Floater 1997).
+  neighbours (positive *convex-combination* weights): on a triangulated disk it never folds
+  (Tutte 1963 for 3-connected graphs, Floater 2003 for every triangulated disk).
 * :func:`harmonic_map` -- the same with cotangent weights, the minimiser of the Dirichlet
   energy; closer to conformal, but a negative cotan weight can make it fold
   (:func:`harmonic_fold_example`).
@@ -146,8 +147,8 @@ def tutte_embedding(V, F, boundary: str = "uniform") -> np.ndarray:
     -------
     UV : (n, 2) float64
         Boundary vertices on the unit circle, counter-clockwise in the direction of the faces,
-        the first vertex of the loop at (1, 0); interior vertices inside. Triangles keep the
-        orientation of ``F`` (positive signed area in UV).
+        the first vertex of the loop at (1, 0); interior vertices inside the polygon they form.
+        Triangles keep the orientation of ``F`` (positive signed area in UV; see Notes).
 
     Raises
     ------
@@ -165,18 +166,29 @@ def tutte_embedding(V, F, boundary: str = "uniform") -> np.ndarray:
 
     here with uniform weights :math:`\lambda_{ij} = 1/\deg i`, i.e. ``L[I, I] u_I = -L[I, B] u_B``
     with the graph Laplacian :math:`L = A - D` (:func:`~ddglib.operators.uniform_laplacian`),
-    solved by a sparse LU factorization. With the boundary on a convex polygon (here a circle,
-    which is strictly convex) the result is a bijection onto the disk: no triangle folds or
-    degenerates (Tutte's theorem for 3-connected planar graphs, extended by Floater to every
-    triangulated disk and every choice of positive weights). It ignores the geometry, so
-    triangles are distorted wherever the mesh is irregular.
+    solved by a sparse LU factorization.
+
+    What is guaranteed, and under which conditions. Tutte's theorem: if the edge graph is
+    planar and 3-connected, and the fixed cycle bounds a face and is placed on a *strictly*
+    convex polygon, the barycentric placement is a straight-line embedding whose faces are all
+    convex. A triangulated disk need not be 3-connected (an interior edge joining two boundary
+    vertices, a *dividing edge*, splits it), but Floater (2003) proves more for it: a
+    convex-combination map of a triangulated disk whose boundary goes, in order, onto a convex
+    polygon is one-to-one unless a dividing edge is mapped into the polygon's boundary. Here the
+    boundary vertices are distinct points of the unit circle, so every one of them is a corner
+    of a strictly convex polygon and no dividing edge can lie on its boundary: every triangle
+    keeps its orientation and none degenerates, and the image is that inscribed polygon (not
+    the disk). On a polygon that is only convex (three boundary images on a line) the triangles
+    of a dividing edge along that line would collapse; in floating point, a mesh with very
+    skinny triangles can still give image triangles of nearly zero area. The map ignores the
+    geometry, so triangles are distorted wherever the mesh is irregular.
 
     References
     ----------
     W. T. Tutte, "How to draw a graph", Proc. London Math. Soc. 13, 1963.
     M. S. Floater, "Parametrization and smooth approximation of surface triangulations",
-    CAGD 14(3), 1997; "One-to-one piecewise linear mappings over triangulations", Math. Comp.
-    72, 2003.
+    CAGD 14(3), 1997 (the convex-combination maps); "One-to-one piecewise linear mappings over
+    triangulations", Math. Comp. 72, 2003 (their injectivity on every triangulated disk).
 
     Examples
     --------

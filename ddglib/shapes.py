@@ -74,6 +74,8 @@ def _grid_faces(n_u: int, n_v: int, periodic_u: bool, periodic_v: bool) -> np.nd
 
 def _icosahedron() -> tuple[np.ndarray, np.ndarray]:
     t = (1.0 + np.sqrt(5.0)) / 2.0
+    # the 12 vertices and 20 faces as tables, several rows per line
+    # fmt: off
     V = np.array(
         [
             [-1, t, 0], [1, t, 0], [-1, -t, 0], [1, -t, 0],
@@ -91,6 +93,7 @@ def _icosahedron() -> tuple[np.ndarray, np.ndarray]:
         ],
         dtype=np.int64,
     )
+    # fmt: on
     V /= np.linalg.norm(V, axis=1, keepdims=True)
     # orient outward: the icosahedron is convex and centred, so normals point along the centroid
     n = np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]])

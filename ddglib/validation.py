@@ -485,7 +485,7 @@ def disk_boundary(V: np.ndarray, F: np.ndarray) -> np.ndarray:
             "cut it open first"
         )
     if len(loops) > 1:
-        sizes = ", ".join(str(loop.size) for loop in loops[:5]) + (", ..." if len(loops) > 5 else "")
+        sizes = ", ".join(str(loop.size) for loop in loops[:5]) + (", ..." * (len(loops) > 5))
         raise DDGInputError(
             f"the mesh is not a disk: it has several boundary loops ({len(loops)}, of {sizes} "
             "vertices); fill the holes or cut between them"
@@ -606,8 +606,7 @@ def as_vertex_uv(UV, n_vertices: int, name: str = "UV") -> np.ndarray:
     UV = as_vertices(UV, name, dim=2)
     if UV.shape[0] != n_vertices:
         raise DDGInputError(
-            f"{name} should have one row per vertex, shape ({n_vertices}, 2); got shape "
-            f"{UV.shape}"
+            f"{name} should have one row per vertex, shape ({n_vertices}, 2); got shape {UV.shape}"
         )
     return UV
 

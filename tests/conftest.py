@@ -1,8 +1,10 @@
-"""Shared fixtures: the real meshes of ``../shared/meshes`` (skipped where absent) and their manifest."""
+"""Shared test helpers: the real meshes of ``../shared/meshes`` (skipped where absent), their
+manifest, and whether the tests run in CI."""
 
 from __future__ import annotations
 
 import csv
+import functools
 import os
 from pathlib import Path
 
@@ -12,15 +14,40 @@ ROOT = Path(__file__).resolve().parents[1]
 SHARED_MESHES = Path(os.environ.get("DDG_SHARED_MESHES", ROOT.parent / "shared" / "meshes"))
 
 # The clean manifold meshes curvature and operator invariants are checked on.
-MANIFOLD_MESHES = ["spot.obj", "kitten.obj", "double-torus.obj", "camelhead.off", "beetle.off", "stanford-bunny.obj"]
+MANIFOLD_MESHES = [
+    "spot.obj",
+    "kitten.obj",
+    "double-torus.obj",
+    "camelhead.off",
+    "beetle.off",
+    "stanford-bunny.obj",
+]
 
 
 def shared_mesh_path(name: str) -> Path:
     """Path of a mesh in ``../shared/meshes``; skip the test with a message where it is absent."""
     path = SHARED_MESHES / name
     if not path.exists():
-        pytest.skip(f"real mesh {name} not found: {SHARED_MESHES} is absent (it ships beside the kit, not in it)")
+        pytest.skip(
+            f"real mesh {name} not found: {SHARED_MESHES} is absent (it ships beside the kit, "
+            "not in it)"
+        )
     return path
+
+
+@functools.lru_cache(maxsize=None)
+def load_real_mesh(name: str):
+    """``(V, F)`` of a mesh in ``../shared/meshes``, read once per test session.
+
+    The arrays are read-only (copy before editing); the test is skipped where the folder is
+    absent.
+    """
+    from ddglib import load_mesh
+
+    V, F = load_mesh(shared_mesh_path(name))
+    V.flags.writeable = False
+    F.flags.writeable = False
+    return V, F
 
 
 def manifest() -> dict[str, dict[str, str]]:
@@ -33,10 +60,8 @@ def manifest() -> dict[str, dict[str, str]]:
 @pytest.fixture(params=MANIFOLD_MESHES)
 def real_mesh(request):
     """``(name, V, F)`` for each clean manifold mesh of ``../shared/meshes``."""
-    from ddglib import load_mesh
-
-    V, F = load_mesh(shared_mesh_path(request.param))
-    return request.param, V, F
+    V, F = load_real_mesh(request.param)
+    return request.param, V.copy(), F.copy()
 
 
 def in_ci() -> bool:

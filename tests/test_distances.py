@@ -2,12 +2,10 @@
 
 from __future__ import annotations
 
-import functools
-
 import igl
 import numpy as np
 import pytest
-from conftest import MANIFOLD_MESHES, shared_mesh_path
+from conftest import MANIFOLD_MESHES, load_real_mesh
 
 from ddglib import DDGInputError
 from ddglib.distances import (
@@ -16,16 +14,7 @@ from ddglib.distances import (
     point_mesh_distance,
     point_triangle_distance,
 )
-from ddglib.io import load_mesh
 from ddglib.shapes import icosphere
-
-
-@functools.lru_cache(maxsize=None)
-def _real(name):
-    V, F = load_mesh(shared_mesh_path(name))
-    V.flags.writeable = False
-    F.flags.writeable = False
-    return V, F
 
 
 def _square_grid(n, size=1.0):
@@ -204,7 +193,7 @@ def test_agrees_with_libigl_on_shapes():
 
 @pytest.mark.parametrize("name", MANIFOLD_MESHES)
 def test_agrees_with_libigl_on_real_meshes(name):
-    V, F = _real(name)
+    V, F = load_real_mesh(name)
     rng = np.random.default_rng(6)
     diag = np.linalg.norm(V.max(axis=0) - V.min(axis=0))
     f = rng.integers(0, len(F), 3000)

@@ -2,14 +2,13 @@
 
 from __future__ import annotations
 
-import functools
 import hashlib
 import struct
 from pathlib import Path
 
 import numpy as np
 import pytest
-from conftest import manifest, shared_mesh_path
+from conftest import load_real_mesh, manifest, shared_mesh_path
 
 from ddglib import DDGInputError
 from ddglib.io import load_mesh, save_mesh
@@ -269,18 +268,10 @@ REAL = [
 ]
 
 
-@functools.lru_cache(maxsize=None)
-def _real(name):
-    V, F = load_mesh(shared_mesh_path(name))
-    V.flags.writeable = False
-    F.flags.writeable = False
-    return V, F
-
-
 @pytest.mark.parametrize("name", REAL)
 def test_real_meshes_load_with_manifest_counts(name):
     row = manifest()[name]
-    V, F = _real(name)
+    V, F = load_real_mesh(name)
     assert V.shape == (int(row["V_file"]), 3)
     assert F.shape == (int(row["F"]), 3)
     assert V.dtype == np.float64 and F.dtype == np.int64
@@ -289,7 +280,7 @@ def test_real_meshes_load_with_manifest_counts(name):
 @pytest.mark.parametrize("name", REAL)
 def test_real_meshes_agree_with_libigl_reader(name):
     igl = pytest.importorskip("igl")
-    V, F = _real(name)
+    V, F = load_real_mesh(name)
     Vi, Fi = igl.read_triangle_mesh(str(shared_mesh_path(name)))
     # OBJ / OFF text: both parse doubles, so the positions agree to rounding. ASCII PLY declaring
     # float32 properties: libigl rounds each value to float32, we keep the decimal text as a
@@ -308,7 +299,7 @@ def test_real_mesh_checksums_match_manifest(name):
 
 @pytest.mark.parametrize("name", ["double-torus.obj", "airplane.ply"])
 def test_real_mesh_round_trip_through_every_format(tmp_path, name):
-    V, F = _real(name)
+    V, F = load_real_mesh(name)
     for ext in (".obj", ".off", ".ply"):
         V2, F2 = load_mesh(save_mesh(tmp_path / f"r{ext}", V, F))
         np.testing.assert_array_equal(V2, V)

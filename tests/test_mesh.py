@@ -2,14 +2,11 @@
 
 from __future__ import annotations
 
-import functools
-
 import numpy as np
 import pytest
+from conftest import load_real_mesh, manifest
 
-from conftest import manifest, shared_mesh_path
 from ddglib import DDGInputError
-from ddglib.io import load_mesh
 from ddglib.mesh import (
     boundary_edges,
     boundary_loops,
@@ -24,16 +21,6 @@ from ddglib.mesh import (
     validate_mesh,
 )
 from ddglib.shapes import cylinder, disk, genus_surface, helicoid, icosphere, torus, uv_sphere
-
-
-@functools.lru_cache(maxsize=None)
-def _real(name):
-    """Each real mesh is read once per test session (read-only arrays: copy before editing)."""
-    V, F = load_mesh(shared_mesh_path(name))
-    V.flags.writeable = False
-    F.flags.writeable = False
-    return V, F
-
 
 # ------------------------------------------------------------------------------------------
 # small meshes derived by hand
@@ -170,7 +157,7 @@ def test_loops_survive_flipped_faces():
 
 
 def test_loops_on_beetle_with_flipped_faces():
-    V, F = _real("beetle.off")
+    V, F = load_real_mesh("beetle.off")
     ref = boundary_loops(F)
     rng = np.random.default_rng(0)
     G = F.copy()
@@ -345,7 +332,7 @@ REAL = [
 @pytest.mark.parametrize("name", REAL)
 def test_real_mesh_topology_matches_manifest(name):
     row = manifest()[name]
-    V, F = _real(name)
+    V, F = load_real_mesh(name)
     assert V.shape[0] == int(row["V_file"]) and F.shape[0] == int(row["F"])
     assert edges(F).shape[0] == int(row["E"])
     assert euler_characteristic(V, F) == int(row["chi"])
@@ -369,7 +356,7 @@ def test_real_mesh_fixture_is_manifold(real_mesh):
 
 
 def test_airplane_is_rejected_with_the_non_manifold_edge():
-    V, F = _real("airplane.ply")
+    V, F = load_real_mesh("airplane.ply")
     with pytest.raises(
         DDGInputError,
         match=r"not edge-manifold: 1 edge\(s\).*edge \(1002, 1003\), shared by 3 faces",
@@ -386,7 +373,7 @@ def test_airplane_is_rejected_with_the_non_manifold_edge():
 
 def test_airplane_components_after_removing_the_third_face():
     """Without the non-manifold edge the vertex-manifold check is the one that fires."""
-    V, F = _real("airplane.ply")
+    V, F = load_real_mesh("airplane.ply")
     G = np.delete(F, 1913, axis=0)
     with pytest.raises(
         DDGInputError, match=r"not vertex-manifold: 7 vertex\(es\).*first is vertex 62,"
@@ -399,12 +386,12 @@ def test_airplane_components_after_removing_the_third_face():
 
 
 def test_camelhead_is_a_disk_and_the_others_are_not():
-    V, F = _real("camelhead.off")
+    V, F = load_real_mesh("camelhead.off")
     require_disk(V, F)
-    V, F = _real("beetle.off")
+    V, F = load_real_mesh("beetle.off")
     with pytest.raises(DDGInputError, match=r"several boundary loops \(11"):
         require_disk(V, F)
-    V, F = _real("kitten.obj")
+    V, F = load_real_mesh("kitten.obj")
     with pytest.raises(DDGInputError, match="no boundary .*genus 1"):
         require_disk(V, F)
 
@@ -426,7 +413,7 @@ def _cyclic_equal(a, b):
 @pytest.mark.parametrize("name", ["camelhead.off", "beetle.off", "stanford-bunny.obj"])
 def test_loops_match_libigl(name):
     igl = pytest.importorskip("igl")
-    V, F = _real(name)
+    V, F = load_real_mesh(name)
     ours = boundary_loops(F)
     theirs = [np.asarray(loop) for loop in igl.boundary_loop_all(F)]
     assert len(ours) == len(theirs)
@@ -455,7 +442,7 @@ def test_edges_components_and_checks_match_libigl(real_mesh):
 
 def test_airplane_components_match_libigl():
     igl = pytest.importorskip("igl")
-    V, F = _real("airplane.ply")
+    V, F = load_real_mesh("airplane.ply")
     ours = connected_components(F)
     theirs = np.asarray(igl.facet_components(F)[1]).ravel()
     pairs = np.unique(np.column_stack([ours, theirs]), axis=0)

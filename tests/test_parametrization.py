@@ -2,15 +2,12 @@
 
 from __future__ import annotations
 
-import functools
-
 import igl
 import numpy as np
 import pytest
-from conftest import shared_mesh_path
+from conftest import load_real_mesh
 
 from ddglib import DDGInputError
-from ddglib.io import load_mesh
 from ddglib.mesh import boundary_loops, remove_unreferenced
 from ddglib.operators import cotan_laplacian, uniform_laplacian
 from ddglib.parametrization import (
@@ -26,16 +23,8 @@ from ddglib.parametrization import (
 from ddglib.shapes import cylinder, disk, icosphere, torus, uv_sphere
 
 
-@functools.lru_cache(maxsize=None)
-def _real(name):
-    V, F = load_mesh(shared_mesh_path(name))
-    V.flags.writeable = False
-    F.flags.writeable = False
-    return V, F
-
-
 def _camelhead():
-    return _real("camelhead.off")
+    return load_real_mesh("camelhead.off")
 
 
 def hemisphere(n_lat=16, n_lon=32):
@@ -497,7 +486,7 @@ def test_not_a_disk(make, match, fn):
 
 @pytest.mark.parametrize("name", ["spot.obj", "kitten.obj", "beetle.off", "airplane.ply"])
 def test_real_meshes_that_are_not_disks(name):
-    V, F = _real(name)
+    V, F = load_real_mesh(name)
     with pytest.raises(DDGInputError, match="not a disk|manifold|oriented"):
         tutte_embedding(V, F)
 

@@ -2,26 +2,14 @@
 
 from __future__ import annotations
 
-import functools
-
 import numpy as np
 import pytest
-from conftest import MANIFOLD_MESHES, manifest, shared_mesh_path
+from conftest import MANIFOLD_MESHES, load_real_mesh, manifest
 
 from ddglib import DDGInputError
-from ddglib.io import load_mesh
 from ddglib.operators import cotan_laplacian
 from ddglib.quality import TriangleQuality, triangle_quality
 from ddglib.shapes import disk, icosphere, torus
-
-
-@functools.lru_cache(maxsize=None)
-def _real(name):
-    V, F = load_mesh(shared_mesh_path(name))
-    V.flags.writeable = False
-    F.flags.writeable = False
-    return V, F
-
 
 EQUILATERAL = np.array([[0.0, 0, 0], [1, 0, 0], [0.5, np.sqrt(3) / 2, 0]])
 RIGHT = np.array([[0.0, 0, 0], [1, 0, 0], [0, 1, 0]])
@@ -119,7 +107,7 @@ def test_sliver_quality_degrades():
 @pytest.mark.parametrize("name", MANIFOLD_MESHES)
 def test_summary_matches_manifest(name):
     row = manifest()[name]
-    V, F = _real(name)
+    V, F = load_real_mesh(name)
     s = triangle_quality(V, F).summary()
     # the manifest prints 6 significant digits
     for key in ("min_angle_deg", "max_angle_deg", "frac_obtuse_F", "frac_F_minangle<10deg"):
@@ -130,7 +118,7 @@ def test_summary_matches_manifest(name):
 def test_summary_matches_manifest_on_the_dirty_airplane():
     # positions stored in single precision: the manifest's angles agree to ~1e-5 relative
     row = manifest()["airplane.ply"]
-    V, F = _real("airplane.ply")
+    V, F = load_real_mesh("airplane.ply")
     s = triangle_quality(V, F).summary()
     for key in ("min_angle_deg", "max_angle_deg", "frac_obtuse_F", "frac_F_minangle<10deg"):
         np.testing.assert_allclose(s[key], float(row[key]), rtol=1e-4, err_msg=key)
@@ -151,7 +139,7 @@ def _opposite_angle_sums(V, F, q):
 
 @pytest.mark.parametrize("name", ["camelhead.off", "spot.obj", "kitten.obj"])
 def test_negative_cotan_weight_iff_opposite_angles_exceed_pi(name):
-    V, F = _real(name)
+    V, F = load_real_mesh(name)
     q = triangle_quality(V, F)
     total, i, j = _opposite_angle_sums(V, F, q)
     w = np.asarray(cotan_laplacian(V, F)[i, j]).ravel()

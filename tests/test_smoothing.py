@@ -206,7 +206,8 @@ def test_bad_arguments():
 def test_unused_vertices_and_degenerate_faces():
     V, F = icosphere(1)
     V_extra = np.vstack([V, [[5.0, 5.0, 5.0]]])
-    with pytest.raises(DDGInputError, match="1 vertex/vertices of V belong to no face.*remove_unreferenced"):
+    unused = "1 vertex/vertices of V belong to no face.*remove_unreferenced"
+    with pytest.raises(DDGInputError, match=unused):
         mean_curvature_flow(V_extra, F, 0.01, 2)
     X = laplacian_smoothing(V_extra, F, 0.5, 2, "cotan", trajectory=False)
     np.testing.assert_array_equal(X[-1], V_extra[-1])  # an unused vertex stays put

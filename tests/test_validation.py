@@ -86,7 +86,8 @@ def test_points_and_values():
 
 def test_choices_and_integers():
     assert check_choice("area", "weighting", ("uniform", "area")) == "area"
-    with pytest.raises(DDGInputError, match="weighting must be one of 'uniform', 'area'; got 'cot'"):
+    expected = "weighting must be one of 'uniform', 'area'; got 'cot'"
+    with pytest.raises(DDGInputError, match=expected):
         check_choice("cot", "weighting", ("uniform", "area"))
     assert as_positive_int(np.int64(3), "n") == 3
     for bad in (True, 2.0, 0, "3"):

@@ -355,9 +355,8 @@ def ellipse_arc_ruled_surface(
     >>> abs(float(K)) < 1e-12
     True
     """
-    a1, b1, a2, b2 = (
-        as_number(x, name, positive=True) for x, name in ((a1, "a1"), (b1, "b1"), (a2, "a2"), (b2, "b2"))
-    )
+    named = ((a1, "a1"), (b1, "b1"), (a2, "a2"), (b2, "b2"))
+    a1, b1, a2, b2 = (as_number(x, name, positive=True) for x, name in named)
 
     def ellipse(x0, a, b, k):
         def c(u):

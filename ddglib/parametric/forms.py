@@ -408,6 +408,7 @@ def normal_curvature(surface, u, v, direction=None, *, angle=None) -> np.ndarray
         )
     return (L * du * du + 2 * M * du * dv + N * dv * dv) / den
 
+
 def gaussian_and_mean_curvature(surface, u, v) -> tuple[np.ndarray, np.ndarray]:
     """Gaussian curvature K and mean curvature H of a parametric surface.
 
