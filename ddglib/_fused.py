@@ -1,9 +1,10 @@
-"""Large meshes: per-face formulas of :mod:`ddglib.operators` evaluated in cache-sized blocks.
+"""Large meshes: the per-face formulas of :mod:`ddglib.operators` and :mod:`ddglib.curvature`
+evaluated in cache-sized blocks.
 
-Internal. Each function here computes what the public function of the same name computes with
-its readable formula, and the public function calls it when the mesh has more than
-:data:`BLOCK` faces (``tests/test_operators.py`` checks that both give the same result). The
-formulas are the same; two things make them several times faster and lighter on meshes of a
+Internal. Each function here computes what the public function it names computes with its
+readable formula (or the sums inside it), and that function calls it when the mesh has more
+than :data:`BLOCK` faces; ``tests/test_fused.py`` checks that both give the same result. The
+formulas are the same; two things make them several times faster and lighter on memory at a
 million faces:
 
 * **blocks**: the faces are taken :data:`BLOCK` at a time, so every temporary of a block stays
@@ -12,9 +13,10 @@ million faces:
   x, y, z, so each arithmetic step runs over long contiguous rows (no small trailing axis of
   3, no ``np.cross``, ``np.roll`` or small-axis ``einsum``).
 
-Every function takes ``(V, F)`` already checked by :func:`ddglib.validation.as_mesh` and refuses
-zero-area faces in the same pass where it computes the areas, with the message of
-:func:`ddglib.validation.require_nondegenerate`.
+Every function takes ``(V, F)`` already checked by :func:`ddglib.validation.as_mesh`; those
+that divide by areas refuse zero-area faces in the same pass that computes the areas, with the
+message of :func:`ddglib.validation.require_nondegenerate`. The integrity regrade of the
+exercises blocks the twins of the functions an exercise asks for (``solutions/*/regrade.toml``).
 """
 
 from __future__ import annotations
@@ -211,6 +213,23 @@ def vertex_angle_sums(V: np.ndarray, F: np.ndarray, block: int | None = None) ->
             np.arctan2(dbl, dot, out=out[0, i])
 
     return _vertex_sums(V, F, fill, 1, block)[0]
+
+
+def laplacian_of_positions(V: np.ndarray, F: np.ndarray, block: int | None = None) -> np.ndarray:
+    """``cotan_laplacian(V, F) @ V`` (n, 3) of :func:`ddglib.mean_curvature_normal`, without the
+    matrix.
+
+    Corner k weighs the edge ``e_k = x_b − x_a`` opposite it, ``(a, b) = (F[:, k+1], F[:, k+2])``:
+    ``(L V)_a`` gains ``d_k = ½ cot θ_k e_k`` and ``(L V)_b`` loses it. Collected per corner,
+    corner i gets ``d_{i+2} − d_{i+1}``.
+    """
+
+    def fill(rows, e, c, dbl, out):
+        d = [0.5 * dot / dbl * e[k] for k, dot in enumerate(_corner_dots(e))]
+        for i in range(3):
+            np.subtract(d[(i + 2) % 3], d[(i + 1) % 3], out=out[:, i])
+
+    return np.ascontiguousarray(_vertex_sums(V, F, fill, 3, block).T)
 
 
 def tangent_frames(N: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -15,7 +15,8 @@ Conventions (the same in every function):
   geodesic curvature of the boundary; what each other function returns there is written in its
   docstring.
 
-On meshes of more than 16k faces the angle sums of :func:`angle_defect` and the tensors of
+On meshes of more than 16k faces the angle sums of :func:`angle_defect`, the cotan Laplacian
+of the positions in :func:`mean_curvature_normal` and the tensors of
 :func:`principal_curvatures` are computed block by block by ``ddglib._fused`` (the same
 formulas, fused: faster and lighter on memory at a million faces).
 """
@@ -127,7 +128,7 @@ def angle_defect(V, F) -> np.ndarray:
         angle_sum = _fused.vertex_angle_sums(V, F)
     else:
         angle_sum = vertex_sums(F, corner_angles(V, F), n)  # Σ_T θ_i^T
-    full = np.where(boundary_vertex_mask(F, n), np.pi, 2.0 * np.pi)
+    full = np.where(boundary_vertex_mask(F, n), np.pi, 2.0 * np.pi)  # π on the boundary
     return np.where(angle_sum > 0, full - angle_sum, 0.0)  # 0 where no face is
 
 
@@ -226,7 +227,11 @@ def mean_curvature_normal(V, F) -> np.ndarray:
     True
     """
     V, F = as_mesh(V, F)
-    return -0.5 * (cotan_laplacian(V, F) @ V) / _cell_areas(V, F)[:, None]
+    if F.shape[0] > _fused.BLOCK:  # the same sums, block by block, without the matrix
+        LV = _fused.laplacian_of_positions(V, F)
+    else:
+        LV = cotan_laplacian(V, F) @ V
+    return -0.5 * LV / _cell_areas(V, F)[:, None]
 
 
 def mean_curvature(V, F) -> np.ndarray:

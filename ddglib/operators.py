@@ -18,9 +18,9 @@ Sign conventions, shared with the rest of ddglib:
 Sparse matrices are returned as ``scipy.sparse.csr_matrix`` (``@`` is the matrix product).
 
 On meshes of more than 16k faces, :func:`face_areas`, :func:`face_normals`,
-:func:`corner_angles`, :func:`cotangent_weights`, :func:`squared_edge_lengths` and
-:func:`vertex_normals` evaluate the same formula block by block (``ddglib._fused``), which is
-several times faster and lighter on memory at a million faces.
+:func:`corner_angles`, :func:`cotangent_weights`, :func:`squared_edge_lengths`,
+:func:`corner_areas` and :func:`vertex_normals` evaluate the same formula block by block
+(``ddglib._fused``), which is several times faster and lighter on memory at a million faces.
 """
 
 from __future__ import annotations
@@ -561,12 +561,12 @@ def cotan_laplacian(V, F) -> sp.csr_matrix:
     """
     V, F = as_mesh(V, F)
     n = V.shape[0]
-    w = 0.5 * cotangent_weights(V, F)  # ½ cot θ_i: the weight of the edge opposite corner i,
-    i, j = F[:, [1, 2, 0]].ravel(), F[:, [2, 0, 1]].ravel()  # which runs from vertex i to j
-    W = sp.csr_matrix((w.ravel(), (i, j)), shape=(n, n))  # one entry per corner, summed per edge
-    W = W + W.T  # L_ij = ½ (cot α_ij + cot β_ij)
-    L = W - sp.diags(np.asarray(W.sum(axis=1)).ravel())  # L_ii = −Σ_j L_ij
-    return L.tocsr()
+    # corner i weighs the edge opposite it, from vertex a = F[:, i+1] to b = F[:, i+2], by
+    # ½ cot θ_i: one entry per corner, summed where two faces list the same a -> b
+    a, b = F[:, [1, 2, 0]].ravel(), F[:, [2, 0, 1]].ravel()
+    W = sp.csr_matrix((0.5 * cotangent_weights(V, F).ravel(), (a, b)), shape=(n, n))
+    W = W + W.T  # L_ab = ½ (cot α_ab + cot β_ab), the two angles opposite the edge ab
+    return (W - sp.diags(np.asarray(W.sum(axis=1)).ravel())).tocsr()  # L_aa = −Σ_b L_ab
 
 
 def corner_areas(V, F, kind: str = "mixed") -> np.ndarray:

@@ -81,6 +81,12 @@ def test_vertex_normal_sums(mesh, weighting):
         _close(total, ddglib.vertex_sums(F, alpha, len(V)), f"{weighting} weights on {label}")
 
 
+def test_laplacian_of_positions(mesh):
+    label, V, F = mesh
+    expected = ddglib.cotan_laplacian(V, F) @ V
+    _close(_fused.laplacian_of_positions(V, F, block=SMALL_BLOCK), expected, label)
+
+
 def test_vertex_angle_sums(mesh):
     label, V, F = mesh
     expected = ddglib.vertex_sums(F, ddglib.corner_angles(V, F), len(V))
@@ -108,7 +114,8 @@ def test_large_meshes_take_the_twin(monkeypatch):
         "mean_curvature": ddglib.mean_curvature(V, F),
     }
     called = []
-    for name in ("vertex_angle_sums", "corner_areas", "vertex_normal_sums", "cotangents"):
+    twins = ("vertex_angle_sums", "corner_areas", "vertex_normal_sums", "laplacian_of_positions")
+    for name in twins:
         real = getattr(_fused, name)
         monkeypatch.setattr(
             _fused,
@@ -120,7 +127,7 @@ def test_large_meshes_take_the_twin(monkeypatch):
     _close(ddglib.mass_matrix(V, F).diagonal(), readable["mass_matrix"], "mass_matrix")
     _close(ddglib.vertex_normals(V, F), readable["vertex_normals"], "vertex_normals")
     _close(ddglib.mean_curvature(V, F), readable["mean_curvature"], "mean_curvature")
-    assert set(called) == {"vertex_angle_sums", "corner_areas", "vertex_normal_sums", "cotangents"}
+    assert set(called) == set(twins)
 
 
 @pytest.mark.parametrize(

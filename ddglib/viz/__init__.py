@@ -38,12 +38,8 @@ from .meshes import (
     to_pyvista,
 )
 from .notebook import setup_notebook
-from .plots import (
-    _signed_uv_areas,  # noqa: F401  (the grading figures import it from here)
-    convergence_plot,
-    fitted_order,
-    plot_uv,
-)
+from .plots import convergence_plot, fitted_order, plot_uv
+from .plots import signed_uv_areas as _signed_uv_areas  # noqa: F401  (the grading figures' name)
 
 __all__ = [
     "setup_notebook",

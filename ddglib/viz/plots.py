@@ -152,7 +152,7 @@ def convergence_plot(
     return ax, orders
 
 
-def _signed_uv_areas(UV: np.ndarray, F: np.ndarray) -> np.ndarray:
+def signed_uv_areas(UV: np.ndarray, F: np.ndarray) -> np.ndarray:
     a, b, c = UV[F[:, 0]], UV[F[:, 1]], UV[F[:, 2]]
     return 0.5 * (
         (b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0])
@@ -200,7 +200,7 @@ def plot_uv(
     UV, F = _uv_and_faces(UV, F)
     m = F.shape[0]
     if flipped is None:
-        area = _signed_uv_areas(UV, F)
+        area = signed_uv_areas(UV, F)
         sign = 1.0 if area.sum() >= 0 else -1.0
         mask = sign * area <= 0
     elif flipped is False:
