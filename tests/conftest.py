@@ -67,3 +67,17 @@ def real_mesh(request):
 def in_ci() -> bool:
     """Whether the tests run in CI (``CI=true``), where what CI installs must not be skipped."""
     return os.environ.get("CI", "").strip().lower() in {"1", "true", "yes"}
+
+
+def load_script(relative: str):
+    """Import a script of the kit (``benchmarks/bench.py``) as a module, by its path."""
+    import importlib.util
+    import sys
+
+    path = ROOT / relative
+    name = path.stem
+    spec = importlib.util.spec_from_file_location(name, path)
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[name] = module  # dataclasses look their module up while the script runs
+    spec.loader.exec_module(module)
+    return module

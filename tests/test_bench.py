@@ -1,4 +1,4 @@
-"""Smoke test of the benchmark (``python -m ddglib.bench``) on tiny meshes: no timing assertions.
+"""Smoke test of the benchmark (``python benchmarks/bench.py``) on tiny meshes: no timing assertions.
 
 It checks that every operation runs with both libraries, that the table has its columns, and
 that where ddglib and libigl compute the same quantity they agree to rounding.
@@ -11,9 +11,12 @@ import pytest
 
 pytest.importorskip("igl")
 
-from ddglib import bench  # noqa: E402
+from conftest import load_script  # noqa: E402
+
 from ddglib.io import save_mesh  # noqa: E402
 from ddglib.shapes import disk  # noqa: E402
+
+bench = load_script("benchmarks/bench.py")
 
 
 @pytest.fixture(scope="module")

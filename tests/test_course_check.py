@@ -174,7 +174,7 @@ def _mistakes_that_say():
 @pytest.mark.parametrize("assignment, mistake, cell, words", list(_mistakes_that_say()))
 def test_typical_mistakes_are_named(assignment, mistake, cell, words, capsys, monkeypatch):
     """The message a typical wrong submission gets (hidden tests included) names its mistake."""
-    from ddglib import grading
+    from ddglib.course import grading
 
     monkeypatch.setattr(grading, "_OFF_LIMITS", ())  # the notebook's declaration ends with the test
 

@@ -1,4 +1,4 @@
-"""ddglib.grading: the verdicts the exercise tests give, and the traps for library calls.
+"""ddglib.course.grading: the verdicts the exercise tests give, and the traps for library calls.
 
 The student's functions are looked up by name in the caller's globals, as in a notebook, so the
 tests below put them into this module's globals with ``monkeypatch.setitem(globals(), ...)``.
@@ -13,7 +13,7 @@ import pytest
 import scipy.sparse as sp
 
 import ddglib
-from ddglib import grading as G
+from ddglib.course import grading as G
 
 V_TET = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]], dtype=float)
 F_TET = np.array([[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]])
@@ -403,7 +403,7 @@ def test_off_limits_adds_libigl_equivalents_and_says_what_it_declares(capsys, mo
 
 def test_declared_off_limits_reads_the_declaration_the_regrade_uses():
     source = (
-        "import numpy as np\nfrom ddglib import grading as G\n%matplotlib inline\n"
+        "import numpy as np\nfrom ddglib.course import grading as G\n%matplotlib inline\n"
         'G.off_limits("cotan_laplacian", "ddglib.curves._flow_velocity")\n'
         'G.forbid("ddglib.mass_matrix")\n'
     )
@@ -425,7 +425,7 @@ def test_the_regrade_blocks_what_the_notebook_declares(tmp_path):
 
     nb = nbformat.v4.new_notebook()
     setup = nbformat.v4.new_code_cell(
-        'from ddglib import grading as G\nG.off_limits("corner_angles")'
+        'from ddglib.course import grading as G\nG.off_limits("corner_angles")'
     )
     setup.metadata["nbgrader"] = {
         "grade": False,

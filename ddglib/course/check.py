@@ -86,7 +86,7 @@ def off_limits_problems(source_dir: Path, assignment: str) -> list[str]:
     every declared ddglib name must exist, or an honest student would pass the visible tests and
     fail at grading (or the reverse).
     """
-    from ddglib import grading
+    from ddglib.course import grading
 
     from .regrade import load_plan
 

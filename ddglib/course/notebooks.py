@@ -330,7 +330,7 @@ def _describe_signature(sig) -> str:
 def lint_solution(nb, name: str) -> list[str]:
     """Problems with a solution notebook's structure, as sentences (empty when it is fine).
 
-    Checks: unique grade ids; test cells locked, with points, using ``ddglib.grading``; every
+    Checks: unique grade ids; test cells locked, with points, using ``ddglib.course.grading``; every
     solution region closed; every function a solution cell defines exists in ddglib with the same
     parameters; outputs stripped; the total announced in the first cell ("**Points: N in all**")
     equals the sum of the cells' points; at least one written answer.
@@ -375,7 +375,7 @@ def lint_solution(nb, name: str) -> list[str]:
             if not meta.get("locked"):
                 problems.append(f"{name}: test cell {gid} is not locked")
             if "grading" not in src:
-                problems.append(f"{name}: test cell {gid} does not use ddglib.grading")
+                problems.append(f"{name}: test cell {gid} does not use ddglib.course.grading")
         if meta.get("grade") and meta.get("solution") and cell.cell_type == "markdown":
             n_written += 1
         if meta.get("solution") and cell.cell_type == "code":

@@ -1,7 +1,7 @@
 """The integrity regrade: every test cell checked again, outside the student's process.
 
 nbgrader runs the tests in the student's kernel, where the student's code can change what the
-tests see (``builtins.abs``, ``numpy``, ``ddglib.grading`` itself) or call the reference it was
+tests see (``builtins.abs``, ``numpy``, ``ddglib.course.grading`` itself) or call the reference it was
 meant to reimplement. The regrade runs each submission a second time, split in two:
 
 * a **worker** (:mod:`ddglib.course._regrade_worker`), a fresh Python process in the sandbox,
@@ -10,7 +10,7 @@ meant to reimplement. The regrade runs each submission a second time, split in t
   copy in which the functions the assignment asks students to write have no body (calling one
   raises), and libigl is absent when one of its functions computes the same thing;
 * the **trusted** grading process replays the instructor's test cells, taken from the source
-  notebook (hidden tests included), with ``ddglib.grading`` routed to the worker: every
+  notebook (hidden tests included), with ``ddglib.course.grading`` routed to the worker: every
   ``G.call(...)`` / ``G.compare(...)`` sends the inputs to the worker, which calls the student's
   function and sends back plain data only (numbers, strings, numpy arrays, sparse matrices as
   arrays, tuples and lists of those; anything else is rejected); ``G.compare`` computes the
@@ -74,7 +74,7 @@ _WORKER_PATH = "/opt/ddg-regrade/worker.py"
 
 class Unavailable(BaseException):
     """This test cell cannot be replayed outside the notebook (a setup problem, not the
-    student's): its nbgrader score stands. (A BaseException: ddglib.grading's helpers catch
+    student's): its nbgrader score stands. (A BaseException: ddglib.course.grading's helpers catch
     ``Exception`` from the student's function and would count it as the student's failure.)"""
 
 
@@ -178,10 +178,10 @@ def load_plan(
     ``regrade.toml`` (optional) may hold ``block`` (more ``"ddglib.module.name"`` functions the
     worker must not have, e.g. private helpers that compute the same thing), ``skip`` (a table
     ``grade_id = "reason"`` of test cells that cannot be replayed; their nbgrader score stands)
-    and ``call_time_limit`` (seconds per call, default ``ddglib.grading.DEFAULT_TIME_LIMIT``).
+    and ``call_time_limit`` (seconds per call, default ``ddglib.course.grading.DEFAULT_TIME_LIMIT``).
     """
     import ddglib
-    from ddglib import grading
+    from ddglib.course import grading
 
     source_dir = Path(source_dir)
     spec_path = source_dir / SPEC_NAME
@@ -660,7 +660,7 @@ class _Session:
         return x
 
     def time_limit_now(self) -> float:
-        from ddglib import grading
+        from ddglib.course import grading
 
         if self.time_limit is not None:
             return float(self.time_limit)
@@ -671,13 +671,13 @@ class _Session:
     def call(self, name: str, args, kwargs):
         """Call the student's ``name`` in the worker: its result, or what it raised.
 
-        Raises what ``ddglib.grading`` expects of a student's function, so that its helpers
+        Raises what ``ddglib.course.grading`` expects of a student's function, so that its helpers
         word the verdict as in the notebook: the student's own exception (by name, with the
         line of the student's code), ``grading._TimeLimit`` past the time limit,
         ``grading._ReferenceCalled`` when the code used a blocked reference, and
         :class:`ProcessDied` when the worker died.
         """
-        from ddglib import grading
+        from ddglib.course import grading
 
         value = [list(self._transport(tuple(args))), self._transport(dict(kwargs))]
         _check_sendable(value)
@@ -890,7 +890,7 @@ def _check_sendable(value) -> None:
 
 def _student_exception(reply: dict) -> BaseException:
     """The exception the student's function raised in the worker, rebuilt here by name."""
-    from ddglib import grading
+    from ddglib.course import grading
     from ddglib.validation import DDGInputError
 
     ename = str(reply.get("ename", "Exception"))[:100]
@@ -916,7 +916,7 @@ class _StudentFunction:
     def __init__(self, session: _Session, name: str, module: str | None = None):
         self.session, self.name = session, name
         self.__name__ = self.__qualname__ = name
-        # ddglib.grading.student() refuses the library's own functions by their module
+        # ddglib.course.grading.student() refuses the library's own functions by their module
         self.__module__ = module if isinstance(module, str) else "__main__"
 
     def __call__(self, *args, **kwargs):
@@ -924,10 +924,10 @@ class _StudentFunction:
 
 
 # ---------------------------------------------------------------------------------------------
-# the replay's namespace: ddglib.grading's own helpers, the student's functions in the worker
+# the replay's namespace: ddglib.course.grading's own helpers, the student's functions in the worker
 # ---------------------------------------------------------------------------------------------
 
-# Defined in the replay's namespace, so that ddglib.grading, which looks the student's function
+# Defined in the replay's namespace, so that ddglib.course.grading, which looks the student's function
 # up in its caller's globals, finds the stand-ins there.
 _WRAPPERS = """
 def call(name, *args, time_limit=None, **kwargs):
@@ -978,9 +978,9 @@ class _Hooks:
 
 
 def _grading_proxy(session: _Session, ns: dict):
-    from ddglib import grading
+    from ddglib.course import grading
 
-    mod = types.ModuleType("ddglib.grading")
+    mod = types.ModuleType("ddglib.course.grading")
     mod.__dict__.update({k: v for k, v in vars(grading).items() if not k.startswith("__")})
     ns["__regrade__"], ns["__grading__"] = _Hooks(session), grading
     exec(compile(_WRAPPERS, "<regrade>", "exec"), ns)
@@ -989,19 +989,32 @@ def _grading_proxy(session: _Session, ns: dict):
     return mod
 
 
+class _ReplayCourse(types.ModuleType):
+    """``ddglib.course`` for the replay: the real package, with the replay's ``grading``."""
+
+    def __init__(self, grading_mod):
+        super().__init__("ddglib.course")
+        import ddglib.course
+
+        self._real, self._grading = ddglib.course, grading_mod
+
+    def __getattr__(self, name):
+        return self._grading if name == "grading" else getattr(self._real, name)
+
+
 class _RecordingDdglib(types.ModuleType):
     """``ddglib`` for the replay: the real package, but objects its functions build remember
     how they were built (so the worker can build them too)."""
 
-    def __init__(self, session: _Session, grading_mod):
+    def __init__(self, session: _Session, course_mod: _ReplayCourse):
         super().__init__("ddglib")
         import ddglib
 
-        self._real, self._session, self._grading = ddglib, session, grading_mod
+        self._real, self._session, self._course = ddglib, session, course_mod
 
     def __getattr__(self, name):
-        if name == "grading":
-            return self._grading
+        if name == "course":
+            return self._course
         obj = getattr(self._real, name)
         if isinstance(obj, types.FunctionType) and not name.startswith("_"):
             session = self._session
@@ -1015,7 +1028,7 @@ class _RecordingDdglib(types.ModuleType):
                         )
                         session.recipes[id(out)] = (out, recipe)
                         with contextlib.suppress(AttributeError, TypeError):
-                            # deep copies (ddglib.grading copies arguments) keep it; frozen
+                            # deep copies (ddglib.course.grading copies arguments) keep it; frozen
                             # dataclasses too
                             object.__setattr__(out, "_ddg_recipe", recipe)
                 return out
@@ -1037,7 +1050,7 @@ def _plain(x, depth=0) -> bool:
 
 
 def _namespace(session: _Session, plan_nb: NotebookPlan) -> dict:
-    from ddglib import grading
+    from ddglib.course import grading
 
     grading._HUNG.clear()  # keyed by object ids: stale across submissions
     grading._FORBIDDEN.clear()
@@ -1045,13 +1058,16 @@ def _namespace(session: _Session, plan_nb: NotebookPlan) -> dict:
     b = dict(vars(builtins))
     ns = {"__builtins__": b, "__name__": "__regrade__"}
     grading_mod = _grading_proxy(session, ns)
-    ddg = _RecordingDdglib(session, grading_mod)
+    course_mod = _ReplayCourse(grading_mod)
+    ddg = _RecordingDdglib(session, course_mod)
 
     def hooked(name, globals=None, locals=None, fromlist=(), level=0):
         mod = real_import(name, globals, locals, fromlist, level)
         if level == 0 and (name == "ddglib" or name.startswith("ddglib.")):
-            if name == "ddglib.grading" and fromlist:
+            if name == "ddglib.course.grading" and fromlist:
                 return grading_mod
+            if name == "ddglib.course" and fromlist:
+                return course_mod
             if name == "ddglib" or not fromlist:
                 return ddg
         return mod
@@ -1206,7 +1222,7 @@ def _replay(
     for what the submission cannot cause (a worker that never came up before any student code
     ran, a test that needs what the regrade cannot send); those cells are flagged for review.
     """
-    from ddglib import grading
+    from ddglib.course import grading
 
     figures: list[str] = []  # the error pictures of the cell being replayed
 
@@ -1267,12 +1283,12 @@ _FIGURES = __import__("threading").local()
 
 @contextlib.contextmanager
 def _collect_figures(into: list[str]):
-    """Keep the error pictures that ``ddglib.grading`` draws while a test cell replays here.
+    """Keep the error pictures that ``ddglib.course.grading`` draws while a test cell replays here.
 
     In the notebook they are displayed by the student's kernel (so the feedback cannot trust
     them); here they are drawn by the grading process from the student's results, as data.
     """
-    from ddglib import grading_figures
+    from ddglib.course import figures as grading_figures
 
     if not getattr(grading_figures._display_png, "_ddg_collecting", False):
         original = grading_figures._display_png

@@ -39,7 +39,6 @@ from .meshes import (
 )
 from .notebook import setup_notebook
 from .plots import convergence_plot, fitted_order, plot_uv
-from .plots import signed_uv_areas as _signed_uv_areas  # noqa: F401  (the grading figures' name)
 
 __all__ = [
     "setup_notebook",

@@ -152,7 +152,8 @@ def show_mesh(
     camera_position : str or list, optional
         e.g. ``"xy"``, ``"iso"`` or a pyvista camera position.
     **add_mesh_kwargs
-        Passed on to :meth:`pyvista.Plotter.add_mesh`.
+        Passed on to :meth:`pyvista.Plotter.add_mesh`; a ``scalar_bar_args`` dict is merged
+        into the kit's colour-bar settings (``{"fmt": "%.2g"}`` changes the number format only).
 
     Returns
     -------
@@ -194,7 +195,7 @@ def show_mesh(
         else:
             mesh.cell_data[label] = values
         mesh.set_active_scalars(label, preference=association)
-        kwargs.setdefault("scalar_bar_args", scalar_bar_args(label))
+        kwargs["scalar_bar_args"] = scalar_bar_args(label) | kwargs.get("scalar_bar_args", {})
         pl.add_mesh(
             mesh,
             scalars=label,

@@ -1,6 +1,6 @@
 """Pictures for the grading feedback: where on the mesh a student's result is wrong.
 
-When a check of a per-vertex or per-face quantity fails, :mod:`ddglib.grading` calls
+When a check of a per-vertex or per-face quantity fails, :mod:`ddglib.course.grading` calls
 :func:`show_error_figure`, which displays a PNG in the running notebook (so it is saved in the
 test cell's outputs and appears in the feedback next to the message): the mesh coloured by the
 error ``|got - expected|`` (rows of an ``(n, k)`` result reduced by their norm), or, for a
@@ -18,7 +18,7 @@ import os
 
 import numpy as np
 
-from .validation import DDGInputError, as_mesh
+from ..validation import DDGInputError, as_mesh
 
 __all__ = [
     "error_values",
@@ -99,7 +99,7 @@ def error_image(V, F, got, expected, *, title: str) -> bytes:
     and the headless settings of :func:`ddglib.viz.setup_notebook` (EGL window, off screen).
     Raises ImportError without pyvista, and whatever VTK raises without an OpenGL context.
     """
-    from . import viz
+    from .. import viz
 
     err, association = error_values(V, F, got, expected)
     os.environ.setdefault("VTK_DEFAULT_OPENGL_WINDOW", "vtkEGLRenderWindow")
@@ -145,7 +145,7 @@ def flipped_faces_image(UV, F, flipped, *, title: str | None = None) -> bytes:
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
-    from . import viz
+    from .. import viz
 
     fig = Figure(figsize=(5.0, 4.2), dpi=100)
     FigureCanvasAgg(fig)
@@ -175,11 +175,11 @@ def _figures(V, F, got, expected, title, uv_faces):
         pass
     if uv_faces is not None:
         try:
-            from .viz import _signed_uv_areas
+            from ..viz.plots import signed_uv_areas
 
             UV = np.asarray(got, dtype=np.float64)
             Fu = np.asarray(uv_faces, dtype=np.int64)
-            area = _signed_uv_areas(UV, Fu)
+            area = signed_uv_areas(UV, Fu)
             flipped = (1.0 if area.sum() >= 0 else -1.0) * area <= 0
             images.append(
                 flipped_faces_image(
@@ -267,7 +267,7 @@ def compare_on_mesh(
     pyvista.Plotter or None
         None, with a printed sentence, when ``got`` cannot be drawn (wrong shape, not numbers).
     """
-    from . import viz
+    from .. import viz
 
     e = np.asarray(expected, dtype=np.float64)
     g = _student_array(got, e, title)
@@ -302,7 +302,7 @@ def compare_on_mesh(
             "scalar_bar_title": "difference",
             "clim": (0.0, 1.0 if same else worst),
             "cmap": "magma_r",
-            "scalar_bar_args": {**viz._scalar_bar_args("difference"), "fmt": "%.2g"},
+            "scalar_bar_args": {"fmt": "%.2g"},
         },
     ]
     print(title)
@@ -331,7 +331,8 @@ def compare_maps(F, got, expected, *, title: str, show: bool = True):
     """
     import matplotlib.pyplot as plt
 
-    from . import viz
+    from .. import viz
+    from ..viz.plots import signed_uv_areas
 
     e = np.asarray(expected, dtype=np.float64)
     g = _student_array(got, e, title)
@@ -339,7 +340,7 @@ def compare_maps(F, got, expected, *, title: str, show: bool = True):
         return None
     fig, axes = plt.subplots(1, 2, figsize=(10.5, 4.8), constrained_layout=True)
     for ax, uv, who in ((axes[0], g, "yours"), (axes[1], e, "expected (ddglib)")):
-        area = viz._signed_uv_areas(uv, np.asarray(F, dtype=np.int64))
+        area = signed_uv_areas(uv, np.asarray(F, dtype=np.int64))
         flipped = (1.0 if area.sum() >= 0 else -1.0) * area <= 0
         mirrored = ", mirrored (clockwise)" if area.sum() < 0 else ""
         red = " (red)" if flipped.any() else ""

@@ -6,7 +6,7 @@ shape or dtype mistake, says so instead of reporting a numerical mismatch.
 
 A test cell typically reads::
 
-    from ddglib import grading as G
+    from ddglib.course import grading as G
     got = G.call("turning_angles", P, closed=True, mesh="the unit square")
     G.check_array(got, np.full(4, np.pi / 2), what="turning_angles", mesh="the unit square")
     G.compare("turning_angles", P_hidden, mesh="an ellipse with 37 points")   # against ddglib
@@ -22,7 +22,7 @@ message. :func:`compare` computes the reference with ddglib and compares, choosi
 check for the type of the result.
 
 When values are wrong, the message also names what the mistake most likely is, when a simple
-explanation fits exactly (:mod:`ddglib.grading_diagnoses`): a constant factor (named when it is
+explanation fits exactly (:mod:`ddglib.course.diagnoses`): a constant factor (named when it is
 a recognizable constant such as ``2/π²``), a flipped sign, a constant offset, the right values in
 another order, swapped columns or outputs, the transpose, a mirror image or rotation of a map.
 
@@ -32,7 +32,7 @@ verdict; nbgrader records the failed cell and shows the message in the feedback.
 >>> check_array(np.array([1.0, 2.0]), np.array([1.0, 2.5]), what="f", mesh="two points")
 Traceback (most recent call last):
 ...
-ddglib.grading.GradingError: f on two points: wrong values. Largest error 0.5 at entry 1
+ddglib.course.grading.GradingError: f on two points: wrong values. Largest error 0.5 at entry 1
 (expected 2.5, got 2). 1 of 2 entries are outside the tolerance
 |got - expected| <= 1e-10 + 1e-07 * |expected|.
 """
@@ -55,7 +55,7 @@ import traceback
 import numpy as np
 import scipy.sparse as sp
 
-from .grading_diagnoses import diagnose, factor_hint, name_constant
+from .diagnoses import diagnose, factor_hint, name_constant
 
 __all__ = [
     "GradingError",
@@ -316,7 +316,7 @@ def _trap_template(*args, **kwargs):
     # Runs with the trapped function's globals; finds this module through sys.modules.
     import sys
 
-    sys.modules["ddglib.grading"]._trap_fired(sys._getframe().f_code.co_qualname)
+    sys.modules["ddglib.course.grading"]._trap_fired(sys._getframe().f_code.co_qualname)
 
 
 _FIRED: list[str] = []
@@ -721,7 +721,7 @@ def check_array(
         The mesh the result lives on. When the values are wrong and there is one row per vertex
         or per face, a picture of the mesh coloured by ``|got - expected|`` is shown in the
         notebook (hence in the feedback) before the error is raised
-        (:func:`ddglib.grading_figures.show_error_figure`; best effort, never changes the verdict),
+        (:func:`ddglib.course.figures.show_error_figure`; best effort, never changes the verdict),
         and the message gives the position of the worst vertex or face.
     uv_faces : (m, 3) int array, optional
         For a parametrization (``received`` of shape (n, 2)): also show the map with its flipped
@@ -735,7 +735,7 @@ def check_array(
     Order of the checks: type, dtype, shape, finiteness, values. A shape or dtype mistake is
     reported as such, never as a numerical mismatch; a NaN never passes where a number is
     expected. A wrong result that is the expected one with a simple mistake on top is named
-    (:func:`ddglib.grading_diagnoses.diagnose`).
+    (:func:`ddglib.course.diagnoses.diagnose`).
     """
     expected = np.asarray(expected)
     got = _as_result_array(received, what, mesh, expected)
@@ -793,7 +793,7 @@ def check_array(
     hint = (_scale_hint(g, e) if sign is None else "") if unit else ""
     hint = hint + unit if unit else diagnose(g, e, bad, item=item, factor=sign is None)
     if geometry is not None:
-        from .grading_figures import show_error_figure
+        from .figures import show_error_figure
 
         show_error_figure(*geometry, g, e, title=_prefix(what, mesh)[:-2], uv_faces=uv_faces)
     _fail(
@@ -1400,7 +1400,7 @@ def jitter(V: np.ndarray, amount: float, seed: int = 0) -> np.ndarray:
     ``amount`` is relative to the bounding-box diagonal of ``V``; the result stays a valid mesh for
     small amounts (1e-3 .. 2e-2), and makes regular test meshes irregular.
     """
-    from .shapes import perturb
+    from ..shapes import perturb
 
     V = np.asarray(V, dtype=np.float64)
     diag = float(np.linalg.norm(V.max(axis=0) - V.min(axis=0)))

@@ -1,6 +1,6 @@
 """Benchmark ddglib against libigl, side by side in one process.
 
-Run ``python -m ddglib.bench`` (``--help`` for the options, ``--quick`` for a one-minute run).
+Run ``python benchmarks/bench.py`` (``--help`` for the options, ``--quick`` for a one-minute run).
 It times each operation with both libraries on icospheres of 20k, 80k, 330k and 1.3M faces, on a
 100k-vertex curved disk (the parametrizations) and on real meshes, and prints one table:
 
@@ -119,7 +119,7 @@ def icosphere_level(size: str | int) -> int:
 
 def icosphere_mesh(size: str | int) -> Mesh:
     """Unit icosphere with about ``size`` faces (see :func:`icosphere_level`)."""
-    from .shapes import icosphere
+    from ddglib.shapes import icosphere
 
     V, F = icosphere(icosphere_level(size))
     return Mesh(f"icosphere {_short(F.shape[0])}", V, F, "sphere")
@@ -130,7 +130,7 @@ def disk_mesh(vertices: int) -> Mesh:
 
     Curved (not developable), so neither parametrization is the identity.
     """
-    from .shapes import disk
+    from ddglib.shapes import disk
 
     rings = max(1, round((-3 + math.sqrt(9 + 12 * (max(vertices, 7) - 1))) / 6))
     V, F = disk(n_rings=rings)
@@ -140,9 +140,9 @@ def disk_mesh(vertices: int) -> Mesh:
 
 def load_real_mesh(path: str | os.PathLike) -> Mesh:
     """A mesh file, with the vertices no face uses dropped (pointwise curvature needs cells)."""
-    from .io import load_mesh
-    from .mesh import remove_unreferenced, require_disk
-    from .validation import DDGInputError
+    from ddglib.io import load_mesh
+    from ddglib.mesh import remove_unreferenced, require_disk
+    from ddglib.validation import DDGInputError
 
     V, F = remove_unreferenced(*load_mesh(path))
     try:
@@ -368,7 +368,7 @@ def _size(V: np.ndarray) -> float:
 
 def _perturbed(V: np.ndarray, F: np.ndarray) -> np.ndarray:
     """A copy moved along the vertex normals by a smooth bump field of up to 1% of its size."""
-    from .operators import vertex_normals
+    from ddglib.operators import vertex_normals
 
     lo, hi = V.min(axis=0), V.max(axis=0)
     size = float(np.linalg.norm(hi - lo))
@@ -807,7 +807,7 @@ def check_targets(rows: list[Row], acc: list[Accuracy] | None = None) -> list[tu
 
 def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
-        prog="python -m ddglib.bench",
+        prog="python benchmarks/bench.py",
         description="Time ddglib against libigl on icospheres, a disk and real meshes.",
     )
     p.add_argument(

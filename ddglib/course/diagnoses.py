@@ -1,4 +1,4 @@
-"""What a wrong result most likely is: the sentences :mod:`ddglib.grading` adds to a verdict.
+"""What a wrong result most likely is: the sentences :mod:`ddglib.course.grading` adds to a verdict.
 
 A wrong array is often the right one with a simple mistake on top: a constant factor (often a
 recognizable one, ``2/π²``), a flipped sign, a constant offset (``π``: a boundary term), an
