@@ -620,3 +620,40 @@ def test_inherited_sign(monkeypatch):
 
     monkeypatch.setitem(globals(), "second_fundamental_form", broken)
     assert G.inherited_sign("second_fundamental_form", S, 0.3, 1.0) is None
+
+
+def test_expect_calls_and_checks_in_one_line(monkeypatch):
+    """G.expect is G.call followed by the check that follows the expected value's type, with the
+    mesh named once in every verdict."""
+
+    def scaled_areas(V, F, s=1.0):
+        return s * ddglib.face_areas(V, F)  # a library function the test does not block
+
+    monkeypatch.setitem(globals(), "scaled_areas", scaled_areas)
+    areas = ddglib.face_areas(V_TET, F_TET)
+    G.expect("scaled_areas", V_TET, F_TET, s=3.0, equals=3.0 * areas, mesh="a tetrahedron")
+    with pytest.raises(G.GradingError) as err:
+        G.expect(
+            "scaled_areas",
+            V_TET,
+            F_TET,
+            s=3.0,
+            equals=9.0 * areas,
+            mesh="a tetrahedron",
+            what="areas after scaling by 3",
+        )
+    assert _msg(err).startswith("areas after scaling by 3 on a tetrahedron: wrong values")
+    assert "1/3 times the expected one" in _msg(err)
+
+    def count(V, F):
+        return int(F.shape[0])
+
+    monkeypatch.setitem(globals(), "count", count)
+    G.expect("count", V_TET, F_TET, equals=4, mesh="a tetrahedron")
+    with pytest.raises(G.GradingError, match=r"^count on a tetrahedron: expected 5, got 4"):
+        G.expect("count", V_TET, F_TET, equals=5, mesh="a tetrahedron")
+    with pytest.raises(G.GradingError, match=r"count on a tetrahedron raised TypeError"):
+        G.expect("count", V_TET, equals=4, mesh="a tetrahedron")  # F missing: the call fails
+    monkeypatch.setitem(globals(), "face_areas", scaled_areas)
+    with pytest.raises(G.GradingError, match="face_areas on a tetrahedron"):
+        G.expect("face_areas", V_TET, F_TET, equals=areas, mesh="a tetrahedron")  # traps fire

@@ -62,6 +62,7 @@ __all__ = [
     "student",
     "call",
     "compare",
+    "expect",
     "check_array",
     "check_sparse",
     "check_scalar",
@@ -1090,6 +1091,57 @@ def compare(
         got,
         expected,
         what=name,
+        mesh=mesh,
+        rtol=rtol,
+        atol=atol,
+        sign=sign,
+        item=item,
+        fields=fields,
+        geometry=geometry,
+        uv_faces=uv_faces,
+        at=at,
+    )
+
+
+def expect(
+    name: str,
+    *args,
+    equals,
+    mesh: str | None = None,
+    what: str | None = None,
+    rtol: float = 1e-7,
+    atol: float = 1e-10,
+    sign=None,
+    item: str | None = None,
+    time_limit: float | None = None,
+    fields: tuple[str, ...] | None = None,
+    geometry=None,
+    uv_faces=None,
+    at=None,
+    **kwargs,
+):
+    """Call the student's ``name`` and check its result against ``equals``, in one line.
+
+    ``G.expect("genus", V, F, equals=1, mesh="a torus")`` is
+    ``G.check_integer(G.call("genus", V, F, mesh="a torus"), 1, what="genus", mesh="a torus")``:
+    the mesh is named once, and the check follows the type of ``equals`` as in :func:`compare`
+    (sparse matrix, array, integer, float, bool, a dataclass or tuple field by field, a list
+    item by item). ``what`` names the result in the verdict (default ``name``). ``equals``,
+    ``mesh``, ``what``, ``rtol``, ``atol``, ``sign``, ``item``, ``time_limit``, ``fields``,
+    ``geometry``, ``uv_faces`` and ``at`` are this helper's own keywords; the others go to the
+    student's function.
+
+    Returns None, like :func:`compare` (a number shown by a test cell would be partial credit).
+    """
+    got = _call(_caller_globals(1), name, args, kwargs, mesh, time_limit)
+    what = what or name
+    if name in _CYCLE_RESULTS and isinstance(equals, list):
+        check_loops(got, equals, what=what, mesh=mesh)
+        return
+    _compare_value(
+        got,
+        equals,
+        what=what,
         mesh=mesh,
         rtol=rtol,
         atol=atol,

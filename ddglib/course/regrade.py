@@ -946,6 +946,11 @@ def compare(name, *args, time_limit=None, **kwargs):
         raise
 
 
+def expect(name, *args, time_limit=None, **kwargs):
+    __regrade__.prepare(name, globals(), time_limit)
+    return __grading__.expect(name, *args, time_limit=time_limit, **kwargs)
+
+
 def student(name, namespace=None):
     __regrade__.prepare(name, globals(), None)
     return __grading__.student(name, namespace if namespace is not None else globals())
@@ -984,7 +989,7 @@ def _grading_proxy(session: _Session, ns: dict):
     mod.__dict__.update({k: v for k, v in vars(grading).items() if not k.startswith("__")})
     ns["__regrade__"], ns["__grading__"] = _Hooks(session), grading
     exec(compile(_WRAPPERS, "<regrade>", "exec"), ns)
-    for name in ("call", "compare", "student"):
+    for name in ("call", "compare", "expect", "student"):
         setattr(mod, name, ns.pop(name))
     return mod
 
