@@ -22,10 +22,9 @@ Curvature
     (``H = 1/r``); principal curvatures come sorted, ``κ1 ≤ κ2``. That is the opposite order of
     the course's source notes (the "Discrete surfaces" chapter, the Inria "Curves and surfaces"
     course and USC CS599), which call the larger one κ1: their ``κ1 = H + √(H² − K)`` is ``κ2``
-    here. "Integrated" quantities (angle
-    defect, mass, integrated mean curvature) are sums over a vertex's cell and carry units of
-    length^(d-2) for a quantity of dimension 1/length^d; "pointwise" ones are integrated ones
-    divided by the cell area. (The course's source texts number principal curvatures largest first.)
+    here. "Integrated" quantities (angle defect, mass, integrated mean curvature) are sums over
+    a vertex's cell and carry units of length^(d-2) for a quantity of dimension 1/length^d;
+    "pointwise" ones are integrated ones divided by the cell area.
 Boundary
     Each function says what it does at boundary vertices. The angle defect is ``2π − Σθ`` inside and
     ``π − Σθ`` (the discrete geodesic curvature) on the boundary, so its sum is ``2πχ`` exactly.

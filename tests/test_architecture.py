@@ -79,7 +79,27 @@ def test_importing_the_math_loads_numpy_and_scipy_only():
         [sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, check=True
     )
     loaded = json.loads(out.stdout)
-    heavy = sorted(
-        m for m in loaded if m.split(".")[0] in NOT_AT_IMPORT or m.startswith(NEVER)
-    )
+    heavy = sorted(m for m in loaded if m.split(".")[0] in NOT_AT_IMPORT or m.startswith(NEVER))
     assert not heavy, f"importing the math loaded {heavy}"
+
+
+def test_the_test_cell_helpers_load_no_course_machinery():
+    """The student's kernel imports ddglib.course.grading: it must not pull in nbgrader, Jupyter's
+    clients or the instructor's modules (a notebook opened anywhere needs only numpy and scipy)."""
+    code = (
+        "import json, sys\n"
+        "from ddglib.course import diagnoses, figures, grading\n"
+        "print(json.dumps(sorted(sys.modules)))\n"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, check=True
+    )
+    loaded = json.loads(out.stdout)
+    allowed = {f"ddglib.course{m}" for m in ("", ".grading", ".diagnoses", ".figures")}
+    heavy = sorted(
+        m
+        for m in loaded
+        if m.split(".")[0] in (*NOT_AT_IMPORT, "nbgrader", "jupyter_client", "traitlets")
+        or (m.startswith("ddglib.course") and m not in allowed)
+    )
+    assert not heavy, f"importing the test-cell helpers loaded {heavy}"

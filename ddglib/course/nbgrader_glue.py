@@ -1,4 +1,4 @@
-"""The only module of ``ddglib.course`` that talks to nbgrader.
+"""nbgrader's converters and gradebook, for the rest of ``ddglib.course``.
 
 A *course folder* here is a small nbgrader course on disk::
 
