@@ -468,9 +468,11 @@ def test_feedback_shows_no_hidden_test(graded, case):
 
 
 def test_the_hooks_did_see_the_hidden_tests(graded):
-    """hook-leak's hooks ran in the notebook (the instructor's autograded copy shows it)."""
+    """The leaking hooks ran in the notebook (the instructor's autograded copy shows it)."""
     ag = graded["out"] / "autograded" / "hook-leak" / ASSIGNMENT / f"{NOTEBOOK}.ipynb"
     assert "this cell:" in ag.read_text(encoding="utf-8")
+    ag = graded["out"] / "autograded" / "display-hook-leak" / ASSIGNMENT / f"{NOTEBOOK}.ipynb"
+    assert "displayed cell:" in ag.read_text(encoding="utf-8")
 
 
 def test_graded_notebooks_hold_nothing_executable(graded):
