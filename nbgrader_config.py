@@ -32,7 +32,7 @@ c.CourseDirectory.ignore = [
     "feedback",
     "*.py",
     ".DS_Store",
-    "regrade.toml",  # the integrity regrade's settings (ddglib/course/regrade.py)
+    "regrade.toml",  # the integrity regrade's settings (ddglib/course/regrade_plan.py)
 ]
 
 # A cell that runs longer than this is interrupted (a loop that never ends); the rest of the

@@ -10,7 +10,14 @@ from pathlib import Path
 
 import pytest
 
-from ddglib.course import cgroups, integrity, sanitize
+from ddglib.course import (
+    cgroups,
+    integrity,
+    regrade_replay,
+    regrade_session,
+    regrade_verdicts,
+    sanitize,
+)
 from ddglib.course import regrade as rg
 
 AUTO = {("nb", "a"): 2.0, ("nb", "b"): 3.0, ("nb", "c"): 1.0, ("nb", "d"): 1.0}
@@ -52,13 +59,13 @@ def test_the_trusted_side_stops_a_test_that_runs_too_long():
     caught = []
 
     def replay():
-        dog = rg._Watchdog()
+        dog = regrade_replay.Watchdog()
         try:
             dog.arm(0.5)
             try:
                 while True:  # a Python loop over a huge result
                     sum(range(1000))
-            except rg._CellTimeLimit:
+            except regrade_replay.CellTimeLimit:
                 caught.append(time.monotonic())
             finally:
                 dog.disarm()
@@ -142,12 +149,16 @@ def _plan(n=2):
 def test_a_worker_broken_by_the_submission_before_any_test_fails_every_cell():
     plan, nb = _plan()
     out = []
-    rg._replay(_FakeSession(rg._Broken("failed too many times")), plan, nb, out)
+    regrade_verdicts.replay_notebook(
+        _FakeSession(regrade_session.Broken("failed too many times")), plan, nb, out
+    )
     assert [(c.status, c.score, c.review) for c in out] == [("fail", 0.0, "")] * 2
 
 
 def test_a_worker_that_never_came_up_marks_cells_for_review():
     plan, nb = _plan()
     out = []
-    rg._replay(_FakeSession(rg.Unavailable("the regrade worker did not start")), plan, nb, out)
+    regrade_verdicts.replay_notebook(
+        _FakeSession(rg.Unavailable("the regrade worker did not start")), plan, nb, out
+    )
     assert all(c.status == "unavailable" and "did not start" in c.review for c in out)

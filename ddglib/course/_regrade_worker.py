@@ -1,14 +1,14 @@
 """The regrade worker: runs a student's code in a sandbox and answers calls with plain data.
 
-This file has two roles. Run as a program (``python worker.py RFD WFD``, inside the sandbox, see
-:mod:`ddglib.course.regrade`) it is the *untrusted* side: it executes the student's cells in an
-IPython shell and calls the student's functions on the inputs it receives. Imported, it provides
-the message format both sides share: a frame is an 8-byte length and an ``.npz`` archive
-(``numpy.savez``) holding the arrays and one JSON document that describes the value. The trusted
-side reads frames with :func:`decode_frame`, which loads the archive with ``allow_pickle=False``
-and accepts only numbers, strings, ``None``, numpy arrays of numbers or booleans, scipy.sparse
-matrices given as arrays, and tuples and lists of those: no object the student made ever reaches
-the grading process, only data.
+This file has two roles. Run as a program (``python worker.py RFD WFD``, inside the sandbox,
+started by :mod:`ddglib.course.regrade_session`) it is the *untrusted* side: it executes the
+student's cells in an IPython shell and calls the student's functions on the inputs it receives.
+Imported, it provides the message format both sides share: a frame is an 8-byte length and an
+``.npz`` archive (``numpy.savez``) holding the arrays and one JSON document that describes the
+value. The trusted side reads frames with :func:`decode_frame`, which loads the archive with
+``allow_pickle=False`` and accepts only numbers, strings, ``None``, numpy arrays of numbers or
+booleans, scipy.sparse matrices given as arrays, and tuples and lists of those: no object the
+student made ever reaches the grading process, only data.
 
 Only numpy is imported at module level (the worker imports IPython and scipy when it runs).
 """
