@@ -1,4 +1,5 @@
-"""Environment for every test run, loaded as a pytest plugin (``-p notebook_env`` in pyproject.toml).
+"""Environment for every test run, loaded as a pytest plugin (``-p notebook_env`` in
+pyproject.toml).
 
 The lecture notebooks' kernels inherit it, however pytest is started.
 

@@ -79,7 +79,5 @@ def test_importing_the_math_loads_numpy_and_scipy_only():
         [sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, check=True
     )
     loaded = json.loads(out.stdout)
-    heavy = sorted(
-        m for m in loaded if m.split(".")[0] in NOT_AT_IMPORT or m.startswith(NEVER)
-    )
+    heavy = sorted(m for m in loaded if m.split(".")[0] in NOT_AT_IMPORT or m.startswith(NEVER))
     assert not heavy, f"importing the math loaded {heavy}"

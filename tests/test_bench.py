@@ -1,4 +1,5 @@
-"""Smoke test of the benchmark (``python benchmarks/bench.py``) on tiny meshes: no timing assertions.
+"""Smoke test of the benchmark (``python benchmarks/bench.py``) on tiny meshes: no timing
+assertions.
 
 It checks that every operation runs with both libraries, that the table has its columns, and
 that where ddglib and libigl compute the same quantity they agree to rounding.
@@ -88,8 +89,8 @@ def test_accuracy_table():
 
 def test_command_line(capsys):
     code = bench.main(
-        ["--sizes", "80", "--ops", "face_areas", "cotan_laplacian", "--repeats", "1",
-         "--disk-vertices", "0", "--real", "--no-memory", "--no-accuracy"]
+        "--sizes 80 --ops face_areas cotan_laplacian --repeats 1 --disk-vertices 0 --real "
+        "--no-memory --no-accuracy".split()
     )
     out = capsys.readouterr().out
     assert code == 0

@@ -7,8 +7,8 @@ import re
 import numpy as np
 import pytest
 
-from ddglib.course import grading as G
 from ddglib.course import figures as GF
+from ddglib.course import grading as G
 from ddglib.shapes import icosphere
 from ddglib.validation import DDGInputError
 
