@@ -157,7 +157,7 @@ def test_feedback_html_shows_hidden_tests_unless_removed(solution, tmp_path):
                 nbformat.v4.new_output(
                     "error",
                     ename="GradingError",
-                    evalue="the length should decrease",
+                    evalue="the length went up at step 7 (an output of the hidden test)",
                     traceback=[line for line in cell.source.split("\n") if "check_true" in line],
                 )
             ]
@@ -172,7 +172,7 @@ def test_feedback_html_shows_hidden_tests_unless_removed(solution, tmp_path):
     text = nbs.visible_text(clean)
     assert not [s for s in hidden if s in text]
     assert "hidden tests ran here" in text and "output not shown" in text
-    assert "the length should decrease" not in text  # the kernel's output of a hidden test cell
+    assert "went up at step 7" not in text  # the kernel's output of a hidden test cell
 
 
 # ---------------------------------------------------------------------------------------------
