@@ -93,7 +93,7 @@ EXPECTED = {
     "bob": (16, 4, 0, "graded"),
     "carol": (16, 0, 4, "graded"),  # 33.2 h late: 2 days
     "dave": (14, 0, 0, "graded"),  # kappa-B-where-A-asked; 30 h late with a 48 h extension
-    "erin": (13, 2, 0, "graded"),  # circumcircle-edge-length (12) + 1 given by hand
+    "erin": (14, 2, 0, "graded"),  # circumcircle-edge-length (13) + 1 given by hand
     "frank": (8, 2, 0, "graded"),  # unsigned-turning-angle
     "grace": (12, 1, 0, "graded"),  # discrete_curvature raises
     "ivan": (0, 0, 0, "graded"),  # the release handed in unchanged
@@ -539,7 +539,7 @@ def test_manual_scores_are_counted_and_shown(term):
     assert alice["needs_manual_grading"] == "no"
     assert rows["liu"]["needs_manual_grading"] == "yes"  # nobody graded liu's answers yet
     assert rows["ivan"]["needs_manual_grading"] == "no"  # nothing written: nothing to grade
-    assert rows["erin"]["auto_score"] == "11"  # 10 + the grader's point on a test cell
+    assert rows["erin"]["auto_score"] == "12"  # 11 + the grader's point on a test cell
     page = nbs.visible_text(term.out / "feedback" / "alice" / A / f"{NB}.html")
     assert COMMENTS["alice"][1] in page
     out = term.seen["feedback"].stdout
