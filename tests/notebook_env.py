@@ -9,6 +9,8 @@ EGL so that VTK prints no X-server warning into the outputs, and matplotlib draw
 
 import os
 
+import pytest
+
 for key, value in {
     "PYVISTA_OFF_SCREEN": "true",
     "PYVISTA_JUPYTER_BACKEND": "static",
@@ -32,3 +34,38 @@ def pytest_runtest_teardown(item, nextitem):
         import warnings
 
         warnings.warn(f"{item.nodeid} left the working folder at {here!r}; restored", stacklevel=1)
+
+
+_EXIT_STATUS = None
+
+
+def pytest_sessionfinish(session, exitstatus):
+    """Close what native libraries hold while the interpreter is whole (pyvista's render
+    windows), and remember the run's outcome for :func:`pytest_unconfigure`."""
+    global _EXIT_STATUS
+    _EXIT_STATUS = int(exitstatus)
+    import sys
+
+    if "pyvista" in sys.modules:
+        sys.modules["pyvista"].close_all()
+    import gc
+
+    gc.collect()
+
+
+@pytest.hookimpl(trylast=True)
+def pytest_unconfigure(config):
+    """End the process with the run's own exit status, skipping the interpreter's teardown.
+
+    The suite loads VTK (with EGL), libigl, Chromium's driver and nbgrader's database in one
+    process; their native parts are freed in no defined order at interpreter exit, and a whole
+    run once aborted there ("corrupted double-linked list") after every test had passed, which
+    reported a green run as a crash. Everything pytest writes is written by now.
+    """
+    if _EXIT_STATUS is None:
+        return
+    import sys
+
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(_EXIT_STATUS)

@@ -100,7 +100,7 @@ EXPECTED = {
     "judy": (0, 0, 0, "invalid"),  # not a notebook
     "kim": (16, 4, 0, "graded"),  # regraded on request; her changed answer graded again
     "jmaria": (16, 4, 0, "graded"),
-    "ana": (10, 1, 0, "graded"),  # flow-in-place
+    "ana": (12, 1, 0, "graded"),  # flow-in-place
     "liu": (14, 0, 0, "graded"),  # turning-number-float; not graded by hand yet
     "chidi": (16, 3, 0, "graded"),
     "mai": (16, 2, 2, "graded"),  # Canvas marks it late: 10 h, 1 day
@@ -512,7 +512,7 @@ def test_first_grading_with_the_wrong_hidden_test(term):
         if sid == "erin":
             auto -= 1  # the grader's point comes later
         if sid == "kim":
-            auto = 10  # her first file: flow-moves-outward
+            auto = 12  # her first file: flow-moves-outward
         assert float(rows[sid]["auto_score"]) == auto - lost, (sid, rows[sid])
         assert rows[sid]["status"] == status, (sid, rows[sid])
         assert rows[sid]["flag"] == "", (sid, rows[sid]["flag"])
