@@ -657,3 +657,15 @@ def test_expect_calls_and_checks_in_one_line(monkeypatch):
     monkeypatch.setitem(globals(), "face_areas", scaled_areas)
     with pytest.raises(G.GradingError, match="face_areas on a tetrahedron"):
         G.expect("face_areas", V_TET, F_TET, equals=areas, mesh="a tetrahedron")  # traps fire
+
+
+def test_expect_passes_the_sign_mode_to_a_number(monkeypatch):
+    """A normal curvature whose sign depends on the normal's orientation: sign="global"."""
+
+    def curvature_of_circle(r):
+        return -1.0 / r
+
+    monkeypatch.setitem(globals(), "curvature_of_circle", curvature_of_circle)
+    G.expect("curvature_of_circle", 2.0, equals=0.5, sign="global", mesh="a circle of radius 2")
+    with pytest.raises(G.GradingError, match="curvature_of_circle on a circle of radius 2"):
+        G.expect("curvature_of_circle", 2.0, equals=0.5, mesh="a circle of radius 2")

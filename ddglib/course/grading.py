@@ -1228,7 +1228,8 @@ def _compare_value(
     elif isinstance(expected, (float, np.floating)) or (
         isinstance(expected, np.ndarray) and expected.ndim == 0
     ):
-        check_scalar(got, expected, what=what, mesh=mesh, rtol=rtol, atol=atol)
+        scalar_sign = sign if isinstance(sign, str) else None
+        check_scalar(got, expected, what=what, mesh=mesh, rtol=rtol, atol=atol, sign=scalar_sign)
     elif isinstance(expected, list):
         if not isinstance(got, (list, tuple)) or len(got) != len(expected):
             n = len(got) if isinstance(got, (list, tuple)) else None
