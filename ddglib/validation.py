@@ -145,6 +145,16 @@ def as_points(P, name: str = "P", dims: tuple[int, ...] = (2, 3), min_points: in
     return a
 
 
+def _finite_float(a: np.ndarray, name: str) -> np.ndarray:
+    """``a`` (numbers or booleans) as C-contiguous float64 with finite entries."""
+    if a.dtype.kind not in "biuf":
+        raise DDGInputError(f"{name} should hold real numbers, got dtype {a.dtype}")
+    a = np.ascontiguousarray(a, dtype=np.float64)
+    if not np.isfinite(a).all():
+        raise DDGInputError(f"{name} has NaN or inf entries")
+    return a
+
+
 def as_vertex_values(f, n_vertices: int, name: str = "f") -> np.ndarray:
     """Return per-vertex values as float64 of shape (n,) or (n, k)."""
     a = _to_array(f, name)
@@ -153,12 +163,7 @@ def as_vertex_values(f, n_vertices: int, name: str = "f") -> np.ndarray:
             f"{name} should have one row per vertex, shape ({n_vertices},) or "
             f"({n_vertices}, k); got {_describe(a)}"
         )
-    if a.dtype.kind not in "biuf":
-        raise DDGInputError(f"{name} should hold real numbers, got dtype {a.dtype}")
-    a = np.asarray(a, dtype=np.float64)
-    if not np.isfinite(a).all():
-        raise DDGInputError(f"{name} has NaN or inf entries")
-    return a
+    return _finite_float(a, name)
 
 
 def as_corner_values(x, n_faces: int, name: str) -> np.ndarray:
@@ -169,12 +174,7 @@ def as_corner_values(x, n_faces: int, name: str) -> np.ndarray:
             f"{name} should have one row per face and one column per corner, shape "
             f"({n_faces}, 3); got {_describe(a)}"
         )
-    if a.dtype.kind not in "biuf":
-        raise DDGInputError(f"{name} should hold real numbers, got dtype {a.dtype}")
-    a = np.ascontiguousarray(a, dtype=np.float64)
-    if not np.isfinite(a).all():
-        raise DDGInputError(f"{name} has NaN or inf entries")
-    return a
+    return _finite_float(a, name)
 
 
 def as_directions(N, n: int, d: int, name: str, shared: bool = False) -> np.ndarray:

@@ -1084,10 +1084,8 @@ def compare(
     reference = getattr(ddglib, name)
     expected = reference(*copy.deepcopy(args), **copy.deepcopy(kwargs))
     got = _call(_caller_globals(1), name, args, kwargs, mesh, time_limit)
-    if name in _CYCLE_RESULTS:
-        check_loops(got, expected, what=name, mesh=mesh)
-        return
-    _compare_value(
+    _check_result(
+        name,
         got,
         expected,
         what=name,
@@ -1134,14 +1132,11 @@ def expect(
     Returns None, like :func:`compare` (a number shown by a test cell would be partial credit).
     """
     got = _call(_caller_globals(1), name, args, kwargs, mesh, time_limit)
-    what = what or name
-    if name in _CYCLE_RESULTS and isinstance(equals, list):
-        check_loops(got, equals, what=what, mesh=mesh)
-        return
-    _compare_value(
+    _check_result(
+        name,
         got,
         equals,
-        what=what,
+        what=what or name,
         mesh=mesh,
         rtol=rtol,
         atol=atol,
@@ -1152,6 +1147,15 @@ def expect(
         uv_faces=uv_faces,
         at=at,
     )
+
+
+def _check_result(name: str, got, expected, *, what: str, mesh, **options) -> None:
+    """What :func:`compare` and :func:`expect` check: boundary loops as cycles (any start, either
+    direction), everything else by the type of the expected value."""
+    if name in _CYCLE_RESULTS and isinstance(expected, list):
+        check_loops(got, expected, what=what, mesh=mesh)
+    else:
+        _compare_value(got, expected, what=what, mesh=mesh, **options)
 
 
 def _compare_value(
