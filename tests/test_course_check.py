@@ -207,3 +207,22 @@ def test_typical_mistakes_are_named(assignment, mistake, cell, words, capsys, mo
     capsys.readouterr()
     assert message is not None, f"{mistake}: {cell} did not fail"
     assert words in message, f"{mistake}: {cell} says {message!r}"
+
+
+def test_assignments_are_checked_in_processes_of_their_own(monkeypatch):
+    """Threads would share CPython's ``ast`` state: two checks parsing notebooks at once made
+    ``ast.parse`` fail with "AST constructor recursion depth mismatch". Each assignment is
+    checked in a process of its own, and the results come back in the order asked for."""
+    import os
+
+    from ddglib.course import check
+
+    def where(course, assignment, workdir):
+        return [check.CheckResult(assignment, "pid", True, [str(os.getpid())])]
+
+    monkeypatch.setattr(check, "check_assignment", where)
+    names = ASSIGNMENTS[:3]
+    results = run_checks(COURSE, names, workers=2, log=lambda line: None)
+    assert [r.assignment for r in results] == names
+    pids = {r.details[0] for r in results}
+    assert str(os.getpid()) not in pids

@@ -33,7 +33,6 @@ from __future__ import annotations
 import shutil
 import tempfile
 import time
-from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -429,6 +428,18 @@ def glue_error(log: str) -> str:
     return " | ".join(tail)
 
 
+def _check_in(job: tuple[Course, str, Path]) -> list[CheckResult]:
+    """One assignment's proofs in its own folder; a proof that cannot run is a failed proof."""
+    course, assignment, workdir = job
+    workdir.mkdir()
+    try:
+        return check_assignment(course, assignment, workdir)
+    except Exception as err:
+        return [
+            CheckResult(assignment, "check could not run", False, [f"{type(err).__name__}: {err}"])
+        ]
+
+
 def run_checks(
     course: Course,
     assignments: list[str] | None = None,
@@ -437,30 +448,26 @@ def run_checks(
     keep_work: bool = False,
     log=print,
 ) -> list[CheckResult]:
-    """Run :func:`check_assignment` for each assignment, ``workers`` at a time."""
+    """Run :func:`check_assignment` for each assignment, ``workers`` at a time.
+
+    The assignments are checked in separate processes, not threads: CPython 3.11's ``ast``
+    module keeps one recursion counter per interpreter, and two threads parsing at once can
+    make ``ast.parse`` fail with a spurious "AST constructor recursion depth mismatch".
+    """
+    from .grade import run_jobs
+
     names = assignments or course.assignments()
     for a in names:
         course.require(a)
     root = Path(tempfile.mkdtemp(prefix="ddg-check-"))
     try:
-
-        def one(a):
-            d = root / a
-            d.mkdir()
-            try:
-                return check_assignment(course, a, d)
-            except Exception as err:  # a proof that cannot run is a failed proof, with the reason
-                return [
-                    CheckResult(a, "check could not run", False, [f"{type(err).__name__}: {err}"])
-                ]
-
-        out = []
-        with ThreadPoolExecutor(max_workers=max(1, workers)) as pool:
-            for res in pool.map(one, names):
-                for r in res:
-                    log(str(r))
-                out += res
-        return out
+        jobs = [(course, a, root / a) for a in names]
+        done = {}
+        for res in run_jobs(jobs, _check_in, n_workers=workers):
+            for r in res:
+                log(str(r))
+            done[res[0].assignment] = res
+        return [r for a in names for r in done[a]]
     finally:
         if keep_work:
             log(f"work folders kept in {root}")

@@ -198,7 +198,7 @@ def _converter(cls, course_dir: Path, assignment: str, student: str = "*"):
 
 
 # nbgrader's converters change the working directory and the "traitlets" logger of the whole
-# process: one at a time when threads call them (ddg-course check runs assignments in threads).
+# process: one at a time, should two threads ever call them.
 _CONVERTER_LOCK = threading.Lock()
 
 
