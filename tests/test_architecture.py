@@ -103,3 +103,19 @@ def test_the_test_cell_helpers_load_no_course_machinery():
         or (m.startswith("ddglib.course") and m not in allowed)
     )
     assert not heavy, f"importing the test-cell helpers loaded {heavy}"
+
+
+def test_the_course_side_parses_python_through_one_lock():
+    """CPython 3.11 shares the ``ast`` module's recursion counter between threads (the regrade
+    runs in a thread beside nbgrader): every parse of the course side goes through
+    ``notebooks.parse_python``. ``grading`` is exempt: it runs in the student's kernel."""
+    allowed = {COURSE / "notebooks.py", COURSE / "grading.py"}
+    found = []
+    for p in sorted(COURSE.rglob("*.py")):
+        if p in allowed:
+            continue
+        for node in ast.walk(ast.parse(p.read_text(encoding="utf-8"))):
+            f = node.func if isinstance(node, ast.Call) else None
+            if isinstance(f, ast.Attribute) and f.attr == "parse" and ast.unparse(f) == "ast.parse":
+                found.append(f"{p.relative_to(ROOT)}:{node.lineno} calls ast.parse")
+    assert not found, "\n".join(found)

@@ -56,8 +56,10 @@ def _literal_settings(config_file: Path) -> dict | None:
     """
     import ast
 
+    from .notebooks import parse_python
+
     try:
-        tree = ast.parse(Path(config_file).read_text(encoding="utf-8"))
+        tree = parse_python(Path(config_file).read_text(encoding="utf-8"))
     except (OSError, SyntaxError, ValueError):
         return None
 

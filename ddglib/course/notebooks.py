@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import ast
 import copy
+import threading
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -23,6 +24,7 @@ import nbformat
 from .preprocessors import BEGIN_HIDDEN, END_HIDDEN
 
 __all__ = [
+    "parse_python",
     "BEGIN_SOLUTION",
     "END_SOLUTION",
     "read",
@@ -247,6 +249,18 @@ def apply_mistake(nb, mistake: Mistake):
     return nb
 
 
+# CPython 3.11 keeps the ``ast`` module's recursion counter in the interpreter, not in the call:
+# two threads parsing at once can fail with a spurious "AST constructor recursion depth
+# mismatch". The course side parses Python through one lock.
+_PARSE_LOCK = threading.Lock()
+
+
+def parse_python(source: str) -> ast.Module:
+    """``ast.parse(source)``, one thread at a time (see above)."""
+    with _PARSE_LOCK:
+        return ast.parse(source)
+
+
 # ---------------------------------------------------------------------------------------------
 # structure of a solution notebook
 # ---------------------------------------------------------------------------------------------
@@ -254,7 +268,7 @@ def apply_mistake(nb, mistake: Mistake):
 
 def _function_defs(source: str) -> list[ast.FunctionDef]:
     try:
-        tree = ast.parse(source)
+        tree = parse_python(source)
     except SyntaxError:
         return []
     return [n for n in tree.body if isinstance(n, ast.FunctionDef)]
