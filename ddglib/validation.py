@@ -12,8 +12,9 @@ The vocabulary: ``as_<kind>(x, ...)`` converts and checks one argument and retur
 =========  ==================================================================================
 kind       checkers
 =========  ==================================================================================
-arrays     :func:`as_real_array`, :func:`as_vertices`, :func:`as_points`,
-           :func:`as_vertex_values`, :func:`as_corner_values`, :func:`as_directions`
+arrays     :func:`as_real_array`, :func:`as_positive_values`, :func:`as_vertices`,
+           :func:`as_points`, :func:`as_vertex_values`, :func:`as_corner_values`,
+           :func:`as_directions`
 meshes     :func:`as_faces`, :func:`as_faces_only`, :func:`as_mesh` (arrays: shapes, dtypes,
            index range, finite values), :func:`require_nondegenerate` (no zero-area face),
            :func:`require_manifold`, :func:`require_disk`, :func:`require_used_vertices`;
@@ -42,6 +43,7 @@ from . import _halfedges as he
 __all__ = [
     "DDGInputError",
     "as_real_array",
+    "as_positive_values",
     "as_vertices",
     "as_points",
     "as_vertex_values",
@@ -107,6 +109,22 @@ def as_real_array(x, name: str) -> np.ndarray:
     a = a.astype(np.float64)
     if not np.isfinite(a).all():
         raise DDGInputError(f"{name} has {int((~np.isfinite(a)).sum())} NaN or inf entries")
+    return a
+
+
+def as_positive_values(x, name: str, why: str = "") -> np.ndarray:
+    """Return ``x`` as a 1D float64 array of positive finite numbers (mesh sizes, errors).
+
+    ``why`` ends the message for a value that is not positive, e.g. ``" (a log-log fit needs
+    it)"``.
+    """
+    a = _to_array(x, name)
+    if a.ndim != 1 or a.dtype.kind not in "biuf":
+        raise DDGInputError(f"{name} should be a 1D array of real numbers, got {_describe(a)}")
+    a = _finite_float(a, name)
+    if (a <= 0).any():
+        bad = int(np.flatnonzero(a <= 0)[0])
+        raise DDGInputError(f"{name} should be positive{why}; entry {bad} is {a[bad]}")
     return a
 
 

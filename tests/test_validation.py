@@ -9,6 +9,7 @@ from ddglib.validation import (
     as_mesh,
     as_points,
     as_positive_int,
+    as_positive_values,
     as_vertex_values,
     as_vertices,
     check_choice,
@@ -82,6 +83,18 @@ def test_points_and_values():
         as_vertex_values(np.zeros(4), 3)
     with pytest.raises(DDGInputError, match="NaN"):
         as_vertex_values([0.0, np.nan, 1.0], 3)
+
+
+def test_positive_values():
+    np.testing.assert_array_equal(as_positive_values([1, 2.5], "h"), [1.0, 2.5])
+    with pytest.raises(DDGInputError, match=r"h should be positive \(a fit\); entry 1 is -2.0"):
+        as_positive_values([1.0, -2.0], "h", " (a fit)")
+    with pytest.raises(DDGInputError, match=r"h should be a 1D array .* shape \(1, 2\)"):
+        as_positive_values([[1.0, 2.0]], "h")
+    with pytest.raises(DDGInputError, match="h should be a 1D array .* dtype <U3"):
+        as_positive_values("abc", "h")
+    with pytest.raises(DDGInputError, match="h has NaN or inf"):
+        as_positive_values([1.0, np.inf], "h")
 
 
 def test_choices_and_integers():

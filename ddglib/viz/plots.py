@@ -7,7 +7,7 @@ import itertools
 
 import numpy as np
 
-from ..validation import DDGInputError, as_faces, as_mask, as_vertices
+from ..validation import DDGInputError, as_faces, as_mask, as_positive_values, as_vertices
 from ._common import axes
 
 __all__ = [
@@ -16,22 +16,7 @@ __all__ = [
     "plot_uv",
 ]
 
-
-def _positive_1d(x, name: str) -> np.ndarray:
-    a = np.asarray(x)
-    if a.dtype == object or a.ndim != 1 or a.dtype.kind not in "biuf":
-        raise DDGInputError(
-            f"{name} should be a 1D array of real numbers, got shape {a.shape} and dtype {a.dtype}"
-        )
-    a = a.astype(np.float64)
-    if not np.isfinite(a).all():
-        raise DDGInputError(f"{name} has NaN or inf entries")
-    if (a <= 0).any():
-        bad = int(np.flatnonzero(a <= 0)[0])
-        raise DDGInputError(
-            f"{name} should be positive (a log-log fit needs it); entry {bad} is {a[bad]}"
-        )
-    return a
+_FIT = " (a log-log fit needs it)"
 
 
 def fitted_order(h, err) -> float:
@@ -61,8 +46,8 @@ def fitted_order(h, err) -> float:
     >>> round(fitted_order([0.1, 0.05, 0.025], [3e-2, 7.5e-3, 1.875e-3]), 6)
     2.0
     """
-    h = _positive_1d(h, "h")
-    e = _positive_1d(err, "err")
+    h = as_positive_values(h, "h", _FIT)
+    e = as_positive_values(err, "err", _FIT)
     if h.shape != e.shape:
         raise DDGInputError(
             f"h and err should have the same length, got {h.shape[0]} and {e.shape[0]}"
@@ -120,14 +105,14 @@ def convergence_plot(
     >>> {k: round(v, 6) for k, v in orders.items()}
     {'a': 2.0, 'b': 1.0}
     """
-    h = _positive_1d(h, "h")
+    h = as_positive_values(h, "h", _FIT)
     if not isinstance(errors, dict) or len(errors) == 0:
         raise DDGInputError(
             "errors should be a non-empty dict mapping a label to an array of errors"
         )
     orders = {}
     for label, err in errors.items():
-        e = _positive_1d(err, f"errors[{label!r}]")
+        e = as_positive_values(err, f"errors[{label!r}]", _FIT)
         if e.shape != h.shape:
             raise DDGInputError(
                 f"errors[{label!r}] should have one entry per mesh size ({h.shape[0]}), "
