@@ -22,6 +22,9 @@ MANIFOLD_MESHES = [
     "beetle.off",
     "stanford-bunny.obj",
 ]
+# Every mesh of the folder the loaders and the MANIFEST checks read: the manifold ones and a
+# deliberately dirty mesh (boundaries, non-manifold edges and vertices, seven components).
+REAL_MESHES = [*MANIFOLD_MESHES, "airplane.ply"]
 
 
 def shared_mesh_path(name: str) -> Path:

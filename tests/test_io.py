@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from conftest import load_real_mesh, manifest, shared_mesh_path
+from conftest import REAL_MESHES, load_real_mesh, manifest, shared_mesh_path
 
 from ddglib import DDGInputError
 from ddglib.io import load_mesh, save_mesh
@@ -257,18 +257,8 @@ def test_save_accepts_lists_and_returns_the_path(tmp_path):
 # the real meshes
 # ------------------------------------------------------------------------------------------
 
-REAL = [
-    "spot.obj",
-    "kitten.obj",
-    "double-torus.obj",
-    "camelhead.off",
-    "beetle.off",
-    "stanford-bunny.obj",
-    "airplane.ply",
-]
 
-
-@pytest.mark.parametrize("name", REAL)
+@pytest.mark.parametrize("name", REAL_MESHES)
 def test_real_meshes_load_with_manifest_counts(name):
     row = manifest()[name]
     V, F = load_real_mesh(name)
@@ -277,7 +267,7 @@ def test_real_meshes_load_with_manifest_counts(name):
     assert V.dtype == np.float64 and F.dtype == np.int64
 
 
-@pytest.mark.parametrize("name", REAL)
+@pytest.mark.parametrize("name", REAL_MESHES)
 def test_real_meshes_agree_with_libigl_reader(name):
     igl = pytest.importorskip("igl")
     V, F = load_real_mesh(name)
@@ -290,7 +280,7 @@ def test_real_meshes_agree_with_libigl_reader(name):
     np.testing.assert_array_equal(F, Fi)
 
 
-@pytest.mark.parametrize("name", REAL)
+@pytest.mark.parametrize("name", REAL_MESHES)
 def test_real_mesh_checksums_match_manifest(name):
     row = manifest()[name]
     digest = hashlib.sha256(shared_mesh_path(name).read_bytes()).hexdigest()

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import load_real_mesh, manifest
+from conftest import REAL_MESHES, load_real_mesh, manifest
 
 from ddglib import DDGInputError
 from ddglib.mesh import (
@@ -318,18 +318,8 @@ def test_handshake_identities_on_closed_shapes():
 # the real meshes: agreement with MANIFEST.tsv
 # ------------------------------------------------------------------------------------------
 
-REAL = [
-    "spot.obj",
-    "kitten.obj",
-    "double-torus.obj",
-    "camelhead.off",
-    "beetle.off",
-    "stanford-bunny.obj",
-    "airplane.ply",
-]
 
-
-@pytest.mark.parametrize("name", REAL)
+@pytest.mark.parametrize("name", REAL_MESHES)
 def test_real_mesh_topology_matches_manifest(name):
     row = manifest()[name]
     V, F = load_real_mesh(name)
