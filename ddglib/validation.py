@@ -14,7 +14,7 @@ kind       checkers
 =========  ==================================================================================
 arrays     :func:`as_real_array`, :func:`as_positive_values`, :func:`as_vertices`,
            :func:`as_points`, :func:`as_vertex_values`, :func:`as_corner_values`,
-           :func:`as_directions`
+           :func:`as_directions`; :func:`broadcast_together`, :func:`broadcast_to_shape`
 meshes     :func:`as_faces`, :func:`as_faces_only`, :func:`as_mesh` (arrays: shapes, dtypes,
            index range, finite values), :func:`require_nondegenerate` (no zero-area face),
            :func:`require_manifold`, :func:`require_disk`, :func:`require_used_vertices`;
@@ -44,6 +44,8 @@ __all__ = [
     "DDGInputError",
     "as_real_array",
     "as_positive_values",
+    "broadcast_together",
+    "broadcast_to_shape",
     "as_vertices",
     "as_points",
     "as_vertex_values",
@@ -126,6 +128,28 @@ def as_positive_values(x, name: str, why: str = "") -> np.ndarray:
         bad = int(np.flatnonzero(a <= 0)[0])
         raise DDGInputError(f"{name} should be positive{why}; entry {bad} is {a[bad]}")
     return a
+
+
+def broadcast_together(named: dict[str, np.ndarray]) -> list[np.ndarray]:
+    """The arrays of ``named`` (name -> array) broadcast to one shape, in their order."""
+    try:
+        return np.broadcast_arrays(*named.values())
+    except ValueError:
+        names, shapes = list(named), [str(np.shape(a)) for a in named.values()]
+        raise DDGInputError(
+            f"{', '.join(names[:-1])} and {names[-1]} could not be broadcast together: shapes "
+            f"{', '.join(shapes[:-1])} and {shapes[-1]} are not broadcastable"
+        ) from None
+
+
+def broadcast_to_shape(x: np.ndarray, shape: tuple, name: str, target: str) -> np.ndarray:
+    """``x`` broadcast to ``shape``; ``target`` says what that shape is ("the shape of u")."""
+    try:
+        return np.broadcast_to(x, shape)
+    except ValueError:
+        raise DDGInputError(
+            f"{name} of shape {np.shape(x)} does not broadcast to {target}, {shape}"
+        ) from None
 
 
 def as_vertices(V, name: str = "V", dim: int | tuple[int, ...] = 3) -> np.ndarray:
@@ -597,14 +621,7 @@ def as_uv(u, v, *, triangle: bool = False) -> tuple[np.ndarray, np.ndarray]:
     With ``triangle``, they must lie in the reference triangle ``u, v >= 0``, ``u + v <= 1``;
     points outside it by rounding only (1e-12) are moved onto it.
     """
-    a, b = as_real_array(u, "u"), as_real_array(v, "v")
-    try:
-        a, b = np.broadcast_arrays(a, b)
-    except ValueError:
-        raise DDGInputError(
-            f"u and v could not be broadcast together: shapes {a.shape} and {b.shape} are not "
-            "broadcastable"
-        ) from None
+    a, b = broadcast_together({"u": as_real_array(u, "u"), "v": as_real_array(v, "v")})
     if triangle:
         tol = 1e-12
         outside = (a < -tol) | (b < -tol) | (a + b > 1 + tol)

@@ -12,6 +12,8 @@ from ddglib.validation import (
     as_positive_values,
     as_vertex_values,
     as_vertices,
+    broadcast_to_shape,
+    broadcast_together,
     check_choice,
 )
 
@@ -95,6 +97,21 @@ def test_positive_values():
         as_positive_values("abc", "h")
     with pytest.raises(DDGInputError, match="h has NaN or inf"):
         as_positive_values([1.0, np.inf], "h")
+
+
+def test_broadcasting_names_the_arrays_and_their_shapes():
+    a, b = broadcast_together({"u": np.zeros((2, 1)), "v": np.zeros(3)})
+    assert a.shape == b.shape == (2, 3)
+    with pytest.raises(
+        DDGInputError,
+        match=r"^a, b and c could not be broadcast together: shapes \(2,\), \(3,\) and \(\) are",
+    ):
+        broadcast_together({"a": np.zeros(2), "b": np.zeros(3), "c": np.float64(1.0)})
+    assert broadcast_to_shape(np.ones(2), (3, 2), "d", "the shape of u").shape == (3, 2)
+    with pytest.raises(
+        DDGInputError, match=r"^d of shape \(3,\) does not broadcast to the shape of u, \(4,\)$"
+    ):
+        broadcast_to_shape(np.ones(3), (4,), "d", "the shape of u")
 
 
 def test_choices_and_integers():

@@ -24,7 +24,13 @@ from collections import namedtuple
 
 import numpy as np
 
-from ..validation import DDGInputError, as_real_array, as_uv
+from ..validation import (
+    DDGInputError,
+    as_real_array,
+    as_uv,
+    broadcast_to_shape,
+    broadcast_together,
+)
 from .surfaces import as_surface
 
 __all__ = [
@@ -172,13 +178,9 @@ def second_fundamental_form(surface, u, v) -> tuple[np.ndarray, np.ndarray, np.n
 def _as_form(form, name: str) -> np.ndarray:
     """A fundamental form as (..., 2, 2): from a tuple of three coefficient arrays or a matrix."""
     if isinstance(form, (tuple, list)) and len(form) == 3:
-        a, b, c = (as_real_array(x, f"{name}[{i}]") for i, x in enumerate(form))
-        try:
-            a, b, c = np.broadcast_arrays(a, b, c)
-        except ValueError:
-            raise DDGInputError(
-                f"the three coefficients of {name} could not be broadcast together"
-            ) from None
+        a, b, c = broadcast_together(
+            {f"{name}[{i}]": as_real_array(x, f"{name}[{i}]") for i, x in enumerate(form)}
+        )
         return np.stack([np.stack([a, b], -1), np.stack([b, c], -1)], -2)
     m = as_real_array(form, name)
     if m.ndim < 2 or m.shape[-2:] != (2, 2):
@@ -260,13 +262,7 @@ def principal_curvatures_from_forms(I, II) -> ParametricPrincipalCurvatures:  # 
     >>> np.abs(pc.d1), np.abs(pc.d2)
     (array([0. , 0.5]), array([1., 0.]))
     """
-    Im, IIm = _as_form(I, "I"), _as_form(II, "II")
-    try:
-        Im, IIm = np.broadcast_arrays(Im, IIm)
-    except ValueError:
-        raise DDGInputError(
-            f"I and II could not be broadcast together: shapes {Im.shape} and {IIm.shape}"
-        ) from None
+    Im, IIm = broadcast_together({"I": _as_form(I, "I"), "II": _as_form(II, "II")})
     E, F, G = Im[..., 0, 0], Im[..., 0, 1], Im[..., 1, 1]
     det = E * G - F * F
     bad = ~((E > 0) & (det > 1e-14 * E * G))
@@ -382,21 +378,13 @@ def normal_curvature(surface, u, v, direction=None, *, angle=None) -> np.ndarray
             raise DDGInputError(
                 f"direction should have shape (..., 2) (du, dv), got shape {d.shape}"
             )
-        try:
-            d = np.broadcast_to(d, u.shape + (2,))
-        except ValueError:
-            raise DDGInputError(
-                f"direction of shape {d.shape} does not broadcast to the parameters' shape "
-                f"{u.shape} + (2,)"
-            ) from None
+        d = broadcast_to_shape(
+            d, u.shape + (2,), "direction", "the parameters' shape with a last axis of 2"
+        )
     else:
-        phi = as_real_array(angle, "angle")
-        try:
-            phi = np.broadcast_to(phi, u.shape)
-        except ValueError:
-            raise DDGInputError(
-                f"angle of shape {phi.shape} does not broadcast to the parameters' shape {u.shape}"
-            ) from None
+        phi = broadcast_to_shape(
+            as_real_array(angle, "angle"), u.shape, "angle", "the parameters' shape"
+        )
         pc = principal_curvatures_from_forms(form1, form2)
         d = np.cos(phi)[..., None] * pc.d1 + np.sin(phi)[..., None] * pc.d2
     (E, F, G), (L, M, N) = form1, form2
