@@ -108,11 +108,10 @@ def test_the_test_cell_helpers_load_no_course_machinery():
 def test_the_course_side_parses_python_through_one_lock():
     """CPython 3.11 shares the ``ast`` module's recursion counter between threads (the regrade
     runs in a thread beside nbgrader): every parse of the course side goes through
-    ``notebooks.parse_python``. ``grading`` is exempt: it runs in the student's kernel."""
-    allowed = {COURSE / "notebooks.py", COURSE / "grading.py"}
+    ``pysource.parse_python``."""
     found = []
     for p in sorted(COURSE.rglob("*.py")):
-        if p in allowed:
+        if p == COURSE / "pysource.py":
             continue
         for node in ast.walk(ast.parse(p.read_text(encoding="utf-8"))):
             f = node.func if isinstance(node, ast.Call) else None

@@ -278,8 +278,10 @@ def declared_off_limits(source: str) -> list[str]:
     """
     import ast
 
+    from .pysource import parse_python
+
     try:
-        tree = ast.parse(
+        tree = parse_python(
             "\n".join("" if ln.lstrip().startswith(("%", "!")) else ln for ln in source.split("\n"))
         )
     except SyntaxError:

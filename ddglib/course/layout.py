@@ -56,7 +56,7 @@ def _literal_settings(config_file: Path) -> dict | None:
     """
     import ast
 
-    from .notebooks import parse_python
+    from .pysource import parse_python
 
     try:
         tree = parse_python(Path(config_file).read_text(encoding="utf-8"))

@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import ast
 import copy
-import threading
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -22,9 +21,9 @@ from pathlib import Path
 import nbformat
 
 from .preprocessors import BEGIN_HIDDEN, END_HIDDEN
+from .pysource import parse_python
 
 __all__ = [
-    "parse_python",
     "BEGIN_SOLUTION",
     "END_SOLUTION",
     "read",
@@ -247,18 +246,6 @@ def apply_mistake(nb, mistake: Mistake):
             )
         cells[cid].source = src.replace(old, new)
     return nb
-
-
-# CPython 3.11 keeps the ``ast`` module's recursion counter in the interpreter, not in the call:
-# two threads parsing at once can fail with a spurious "AST constructor recursion depth
-# mismatch". The course side parses Python through one lock.
-_PARSE_LOCK = threading.Lock()
-
-
-def parse_python(source: str) -> ast.Module:
-    """``ast.parse(source)``, one thread at a time (see above)."""
-    with _PARSE_LOCK:
-        return ast.parse(source)
 
 
 # ---------------------------------------------------------------------------------------------

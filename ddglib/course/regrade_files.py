@@ -18,8 +18,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from . import _regrade_worker as wire
-from . import notebooks as nbs
 from . import sandbox as sb
+from .pysource import parse_python
 from .regrade_plan import AssignmentPlan
 
 
@@ -107,11 +107,11 @@ def prepare_worker_files(plan: AssignmentPlan, dest: Path) -> WorkerFiles:
             target = copy_dir / rel / "__init__.py"
         by_file.setdefault(target, {})[fn_name] = dotted
     for path, names in by_file.items():
-        tree = nbs.parse_python(path.read_text(encoding="utf-8"))
+        tree = parse_python(path.read_text(encoding="utf-8"))
         done = set()
         for node in tree.body:
             if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)) and node.name in names:
-                call = nbs.parse_python(
+                call = parse_python(
                     "raise __import__('ddglib._blocked', fromlist=['blocked'])"
                     f".blocked({names[node.name]!r})"
                 ).body

@@ -17,6 +17,7 @@ from pathlib import Path
 
 from . import notebooks as nbs
 from .preprocessors import strip_hidden_tests
+from .pysource import parse_python
 
 #: Optional per-assignment settings, next to the solution notebook (not released).
 SPEC_NAME = "regrade.toml"
@@ -61,7 +62,7 @@ class AssignmentPlan:
 def _imports_only(source: str) -> str:
     """The top-level import statements of a cell (IPython magics and shell lines dropped)."""
     try:
-        tree = nbs.parse_python(_python_only(source))
+        tree = parse_python(_python_only(source))
     except SyntaxError:
         return ""
     keep = [n for n in tree.body if isinstance(n, (ast.Import, ast.ImportFrom))]
@@ -74,7 +75,7 @@ def _python_only(source: str) -> str:
 
 def _assigned_names(source: str) -> set[str]:
     try:
-        tree = nbs.parse_python(_python_only(source))
+        tree = parse_python(_python_only(source))
     except SyntaxError:
         return set()
     out = set()
@@ -88,7 +89,7 @@ def _assigned_names(source: str) -> set[str]:
 
 def _defined_functions(source: str) -> list[str]:
     try:
-        tree = nbs.parse_python(source)
+        tree = parse_python(source)
     except SyntaxError:
         return []
     return [n.name for n in tree.body if isinstance(n, (ast.FunctionDef, ast.AsyncFunctionDef))]
@@ -217,7 +218,7 @@ def student_cells(plan_nb: NotebookPlan, submission) -> list[tuple[str, str]]:
 
 def free_names(source: str) -> set[str]:
     try:
-        tree = nbs.parse_python(source)
+        tree = parse_python(source)
     except SyntaxError:
         return set()
     loaded = {
