@@ -428,16 +428,15 @@ def glue_error(log: str) -> str:
     return " | ".join(tail)
 
 
-def _check_in(job: tuple[Course, str, Path]) -> list[CheckResult]:
+def _check_in(job: tuple[Course, str, Path]) -> tuple[str, list[CheckResult]]:
     """One assignment's proofs in its own folder; a proof that cannot run is a failed proof."""
     course, assignment, workdir = job
     workdir.mkdir()
     try:
-        return check_assignment(course, assignment, workdir)
+        return assignment, check_assignment(course, assignment, workdir)
     except Exception as err:
-        return [
-            CheckResult(assignment, "check could not run", False, [f"{type(err).__name__}: {err}"])
-        ]
+        why = [f"{type(err).__name__}: {err}"]
+        return assignment, [CheckResult(assignment, "check could not run", False, why)]
 
 
 def run_checks(
@@ -463,10 +462,10 @@ def run_checks(
     try:
         jobs = [(course, a, root / a) for a in names]
         done = {}
-        for res in run_jobs(jobs, _check_in, n_workers=workers):
+        for assignment, res in run_jobs(jobs, _check_in, n_workers=workers):
             for r in res:
                 log(str(r))
-            done[res[0].assignment] = res
+            done[assignment] = res
         return [r for a in names for r in done[a]]
     finally:
         if keep_work:
